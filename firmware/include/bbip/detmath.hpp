@@ -1,0 +1,179 @@
+// Deterministic elementary functions for the firmware.
+//
+// libm's exp/sin/cos differ in their last bits between glibc and newlib, so every transcendental
+// the firmware evaluates goes through these: argument reduction with split constants (Cody-Waite)
+// and a fixed Horner evaluation of the Taylor polynomial, in a fixed operation order. With
+// -ffp-contract=off (see cmake/BbipCompileOptions.cmake) they give the same bits on x86-64,
+// aarch64 and Cortex-M. Only std::floor and std::ldexp are used from <cmath>; IEEE 754 defines
+// both results exactly.
+//
+// Accuracy (checked in tests/firmware/detmath_test.cpp against libm over the working domain):
+// double: <= 2 ulp-ish (relative error < 4e-16); float: relative error < 3e-7.
+// Domain: sin/cos are meant for |x| <= 1e5 (joint angles, phases); beyond that the reduction
+// loses accuracy but stays deterministic. Non-finite input gives NaN (exp(-inf) = 0,
+// exp(+inf) = +inf).
+#pragma once
+
+#include <cmath>
+#include <limits>
+
+namespace bbip::detmath {
+
+namespace detail {
+
+template <typename T>
+struct Constants;
+
+template <>
+struct Constants<double> {
+  // pi/2 split into three parts of 33 significant bits (fdlibm's pio2_1, pio2_2, pio2_2t).
+  static constexpr double kPio2Hi = 1.57079632673412561417e+00;
+  static constexpr double kPio2Mid = 6.07710050630396597660e-11;
+  static constexpr double kPio2Lo = 2.02226624879595063154e-21;
+  static constexpr double kTwoOverPi = 6.36619772367581382433e-01;
+  // ln 2 split (fdlibm's ln2_hi, ln2_lo).
+  static constexpr double kLn2Hi = 6.93147180369123816490e-01;
+  static constexpr double kLn2Lo = 1.90821492927058770002e-10;
+  static constexpr double kInvLn2 = 1.44269504088896338700e+00;
+  static constexpr double kExpOverflow = 709.782712893383973096;
+  static constexpr double kExpUnderflow = -745.13321910194110842;
+  static constexpr int kSinTerms = 8;   // r^3 ... r^17
+  static constexpr int kCosTerms = 9;   // r^2 ... r^18
+  static constexpr int kExpTerms = 13;  // r^1 ... r^13
+};
+
+template <>
+struct Constants<float> {
+  // pi/2 as 1.5703125 + 4.837512969970703125e-4 + 7.549789954891882e-8 (exact in float).
+  static constexpr float kPio2Hi = 1.5703125f;
+  static constexpr float kPio2Mid = 4.837512969970703125e-4f;
+  static constexpr float kPio2Lo = 7.54978995489188216e-8f;
+  static constexpr float kTwoOverPi = 0.636619772367581343f;
+  static constexpr float kLn2Hi = 0.693145751953125f;
+  static constexpr float kLn2Lo = 1.428606765330187045e-6f;
+  static constexpr float kInvLn2 = 1.44269504088896341f;
+  static constexpr float kExpOverflow = 88.7228317f;
+  static constexpr float kExpUnderflow = -103.972084f;
+  static constexpr int kSinTerms = 5;  // r^3 ... r^11
+  static constexpr int kCosTerms = 6;  // r^2 ... r^12
+  static constexpr int kExpTerms = 8;  // r^1 ... r^8
+};
+
+// Polynomial coefficients, built at compile time in T itself: n! is exact in T for every n
+// used (double: n <= 22, float: n <= 13), so 1/n! is one correctly rounded division and the
+// same bits on every target (no long double, whose width differs between targets).
+template <typename T, int N>
+struct Coefficients {
+  T c[N];
+};
+
+template <typename T, int N>
+consteval Coefficients<T, N> taylor_coefficients(int first, int step, bool alternate) {
+  Coefficients<T, N> out{};
+  for (int i = 0; i < N; ++i) {
+    const int n = first + step * i;
+    T f = T(1);
+    for (int m = 2; m <= n; ++m)
+      f = f * T(m);
+    const T sign = (alternate && (i % 2 == 0)) ? T(-1) : T(1);
+    out.c[i] = sign * (T(1) / f);
+  }
+  return out;
+}
+
+// sin(r) for |r| <= pi/4: r + r^3 * P(r^2), Horner from the highest term.
+template <typename T>
+T sin_kernel(T r) {
+  constexpr int kN = Constants<T>::kSinTerms;
+  static constexpr Coefficients<T, kN> kC = taylor_coefficients<T, kN>(3, 2, true);
+  const T r2 = r * r;
+  T acc = T(0);
+  for (int i = kN - 1; i >= 0; --i)
+    acc = kC.c[i] + r2 * acc;
+  return r + (r * r2) * acc;
+}
+
+// cos(r) for |r| <= pi/4: 1 + r^2 * P(r^2).
+template <typename T>
+T cos_kernel(T r) {
+  constexpr int kN = Constants<T>::kCosTerms;
+  static constexpr Coefficients<T, kN> kC = taylor_coefficients<T, kN>(2, 2, true);
+  const T r2 = r * r;
+  T acc = T(0);
+  for (int i = kN - 1; i >= 0; --i)
+    acc = kC.c[i] + r2 * acc;
+  return T(1) + r2 * acc;
+}
+
+// x = k * pi/2 + r with |r| <= ~pi/4; returns k mod 4 in quadrant.
+template <typename T>
+T reduce_half_pi(T x, int& quadrant) {
+  using C = Constants<T>;
+  const T k = std::floor(x * C::kTwoOverPi + T(0.5));
+  const T r = ((x - k * C::kPio2Hi) - k * C::kPio2Mid) - k * C::kPio2Lo;
+  // k is integral (exact in T on the documented domain); k mod 4 picks the quadrant.
+  const T k4 = k - T(4) * std::floor(k * T(0.25));
+  quadrant = static_cast<int>(k4);
+  return r;
+}
+
+}  // namespace detail
+
+template <typename T>
+T sin(T x) {
+  if (!(x == x) || x == std::numeric_limits<T>::infinity() ||
+      x == -std::numeric_limits<T>::infinity()) {
+    return std::numeric_limits<T>::quiet_NaN();
+  }
+  int q = 0;
+  const T r = detail::reduce_half_pi(x, q);
+  switch (q) {
+    case 0:
+      return detail::sin_kernel(r);
+    case 1:
+      return detail::cos_kernel(r);
+    case 2:
+      return -detail::sin_kernel(r);
+    default:
+      return -detail::cos_kernel(r);
+  }
+}
+
+template <typename T>
+T cos(T x) {
+  if (!(x == x) || x == std::numeric_limits<T>::infinity() ||
+      x == -std::numeric_limits<T>::infinity()) {
+    return std::numeric_limits<T>::quiet_NaN();
+  }
+  int q = 0;
+  const T r = detail::reduce_half_pi(x, q);
+  switch (q) {
+    case 0:
+      return detail::cos_kernel(r);
+    case 1:
+      return -detail::sin_kernel(r);
+    case 2:
+      return -detail::cos_kernel(r);
+    default:
+      return detail::sin_kernel(r);
+  }
+}
+
+template <typename T>
+T exp(T x) {
+  using C = detail::Constants<T>;
+  if (!(x == x)) return x;
+  if (x > C::kExpOverflow) return std::numeric_limits<T>::infinity();
+  if (x < C::kExpUnderflow) return T(0);
+  const T k = std::floor(x * C::kInvLn2 + T(0.5));
+  const T r = (x - k * C::kLn2Hi) - k * C::kLn2Lo;
+  static constexpr detail::Coefficients<T, C::kExpTerms> kC =
+      detail::taylor_coefficients<T, C::kExpTerms>(1, 1, false);
+  T acc = T(0);
+  for (int i = C::kExpTerms - 1; i >= 0; --i)
+    acc = kC.c[i] + r * acc;
+  const T er = T(1) + r * acc;
+  return std::ldexp(er, static_cast<int>(k));
+}
+
+}  // namespace bbip::detmath
