@@ -1,0 +1,21 @@
+find_package(CLI11 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(urdfdom REQUIRED)
+
+# Host library: dataset I/O, config, URDF, simulator. Host code may use the standard library and
+# exceptions freely; it calls the firmware's own code (kinematics, later the filter).
+add_library(bbip_host STATIC
+  src/config.cpp
+  src/dataset.cpp
+  src/geometry.cpp
+  src/synth.cpp
+  src/urdf_model.cpp)
+target_include_directories(bbip_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(bbip_host SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
+target_compile_definitions(bbip_host PRIVATE BBIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(bbip_host
+  PUBLIC bbip_firmware Eigen3::Eigen
+  PRIVATE bbip_warnings yaml-cpp urdfdom::urdfdom_model)
+
+add_executable(bbip src/main.cpp)
+target_link_libraries(bbip PRIVATE bbip_host bbip_warnings CLI11::CLI11)

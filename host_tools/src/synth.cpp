@@ -1,0 +1,432 @@
+#include "bbip/host/synth.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <random>
+#include <stdexcept>
+
+#include "bbip/host/dataset.hpp"
+#include "bbip/host/geometry.hpp"
+
+namespace bbip::host {
+namespace {
+
+using Q7 = Eigen::Matrix<double, 7, 1>;
+using V3 = fw::Vec3<double>;
+constexpr double kPi = 3.14159265358979323846;
+
+// ---------------------------------------------------------------------------------------------
+// Seeded streams. Each demo gets its own mt19937_64, seeded from a hash of (seed, stream name,
+// person, demo, attempt), so demos do not depend on how many others are generated.
+std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+std::uint64_t stream_seed(std::uint64_t seed, const std::string& name, std::uint64_t a,
+                          std::uint64_t b, std::uint64_t c) {
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the name
+  for (unsigned char ch : name)
+    h = (h ^ ch) * 1099511628211ull;
+  return splitmix64(splitmix64(splitmix64(splitmix64(seed) ^ h) ^ a) ^ (b << 20 ^ c));
+}
+
+class Rng {
+ public:
+  explicit Rng(std::uint64_t s) : eng_(s) {}
+  double uniform() { return static_cast<double>(eng_() >> 11) * 0x1.0p-53; }
+  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+  double normal(double sd = 1.0) {  // Box-Muller, one draw per call
+    const double u1 = 1.0 - uniform();
+    const double u2 = uniform();
+    return sd * std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kPi * u2);
+  }
+  int integer(int lo, int hi) {  // inclusive
+    return lo + static_cast<int>(uniform() * static_cast<double>(hi - lo + 1));
+  }
+
+ private:
+  std::mt19937_64 eng_;
+};
+
+double minjerk(double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  return x * x * x * (10.0 + x * (-15.0 + 6.0 * x));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Robot key poses, left arm (Baxter joint order s0 s1 e0 e1 w0 w1 w2). Found by IK on the
+// default robot for these end-effector targets in the base frame (x forward, y left, z up):
+//   ready        (0.42, 0.55, 0.12)   arms slightly open in front: the hug starts here
+//   open  high/mid/low  (0.35, 0.80, 0.55) / (0.40, 0.85, 0.30) / (0.40, 0.80, 0.05)
+//   wrap  high/mid/low  (0.78, 0.06, 0.50) / (0.80, 0.11, 0.28) / (0.80, 0.12, 0.05)
+// "wrap" puts the hand behind a person standing ~0.5 m in front of the robot. The right arm is
+// the mirror image (s0, e0, w0, w2 change sign). w2 (hand roll) does not move the end effector;
+// it is part of the response all the same.
+enum Level { kHigh = 0, kMid = 1, kLow = 2 };
+const Q7 kReady = (Q7() << -0.032, -0.564, -0.067, 1.357, -0.004, 1.749, 0.0).finished();
+const Q7 kOpen[3] = {
+    (Q7() << 0.110, -1.212, 0.222, 0.965, 0.057, 1.866, 0.25).finished(),
+    (Q7() << 0.124, -0.808, 0.162, 0.983, 0.056, 1.627, 0.20).finished(),
+    (Q7() << 0.123, -0.427, 0.102, 0.995, 0.041, 1.426, 0.15).finished(),
+};
+const Q7 kWrap[3] = {
+    (Q7() << -0.568, -0.930, -0.589, 0.853, -0.236, 1.488, -0.50).finished(),
+    (Q7() << -0.594, -0.657, -0.437, 0.903, -0.223, 1.408, -0.30).finished(),
+    (Q7() << -0.599, -0.305, -0.407, 0.864, -0.182, 1.146, -0.10).finished(),
+};
+const Q7 kMirror = (Q7() << -1, 1, -1, 1, -1, 1, -1).finished();
+// (left arm level, right arm level) per class: in left_high the robot's left hand and the
+// person's left hand are raised, and the person's left hand goes over the robot's right shoulder.
+const Level kClassLevels[3][2] = {{kHigh, kLow}, {kMid, kMid}, {kLow, kHigh}};
+
+constexpr double kLimitMargin = 0.05;  // rad kept from every joint limit
+
+// A quadratic Bezier in joint space: rest -> (via near `open`) -> wrap. It stays inside the
+// convex hull of its three control points, so control points inside the limits keep the whole
+// path inside them.
+struct ArmPath {
+  Q7 rest, via, wrap;
+  Q7 at(double s) const {
+    const double u = 1.0 - s;
+    return (u * u) * rest + (2.0 * s * u) * via + (s * s) * wrap;
+  }
+};
+
+struct RobotPlan {
+  ArmPath path[2][2];  // [from/to][left/right]
+  double t0 = 0, tm = 1, kappa = 1;
+  bool switching = false;
+  double switch_t = 0, switch_duration = 1;  // the blend, in seconds
+
+  double sigma(double t) const { return std::pow(minjerk((t - t0) / tm), kappa); }
+  double beta(double t) const {
+    return switching ? minjerk((t - switch_t) / switch_duration) : 0.0;
+  }
+  void q(double t, Q7& left, Q7& right) const {
+    const double s = sigma(t);
+    const double b = beta(t);
+    left = (1.0 - b) * path[0][0].at(s) + b * path[1][0].at(s);
+    right = (1.0 - b) * path[0][1].at(s) + b * path[1][1].at(s);
+  }
+};
+
+Q7 clamp_to_limits(const Q7& q, const fw::ArmChain<double, 7>& chain) {
+  Q7 out;
+  for (int j = 0; j < 7; ++j) {
+    const auto& l = chain.limit[static_cast<std::size_t>(j)];
+    out(j) = std::clamp(q(j), l.lower + kLimitMargin, l.upper - kLimitMargin);
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The person. Robot base frame; the person stands in front (+x) facing the robot, so the
+// person's left is the robot's right (-y).
+struct Person {
+  double height, distance, y_offset, arm_length, shoulder_half, lag, gamma, lean;
+  double dz_left, dz_right, head_side;
+};
+constexpr double kFloorZ = -0.93;  // floor in the robot base frame (base on a pedestal)
+
+Person draw_person(Rng& r) {
+  Person p{};
+  p.height = r.uniform(1.55, 1.90);
+  p.distance = r.uniform(0.48, 0.62);  // chest front, along x
+  p.y_offset = r.normal(0.03);
+  p.arm_length = 0.335 * p.height * r.uniform(0.96, 1.04);  // shoulder to wrist
+  p.shoulder_half = 0.112 * p.height * r.uniform(0.95, 1.05);
+  p.lag = r.uniform(0.10, 0.30);   // reaction lag behind the robot, s
+  p.gamma = r.uniform(0.8, 1.25);  // progress warp: <1 eager, >1 hesitant
+  p.lean = r.uniform(0.06, 0.16);  // how far the torso comes forward, m
+  p.dz_left = r.normal(0.03);
+  p.dz_right = r.normal(0.03);
+  p.head_side = r.uniform(0.04, 0.10);
+  return p;
+}
+
+V3 lerp(const V3& a, const V3& b, double s) {
+  return a + s * (b - a);
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+const std::vector<std::string>& HugSimulator::classes() {
+  static const std::vector<std::string> names = {"left_high", "middle", "right_high"};
+  return names;
+}
+
+HugSimulator::HugSimulator(const RobotDescription& robot, double rate_hz) : rate_hz_(rate_hz) {
+  if (robot.chains.size() != 2) {
+    throw std::runtime_error("the hug simulator needs a robot with two arm chains (left, right)");
+  }
+  left_ = robot.chains[0].to_arm_chain<7>();
+  right_ = robot.chains[1].to_arm_chain<7>();
+  for (const auto& n : robot.chains[0].joint_names())
+    joint_names_.push_back(n);
+  for (const auto& n : robot.chains[1].joint_names())
+    joint_names_.push_back(n);
+  for (const auto& c : robot.chains[0].capsules) {
+    if (c.capsule.link >= 1) left_caps_.push_back(c.capsule);
+  }
+  for (const auto& c : robot.chains[1].capsules) {
+    if (c.capsule.link >= 1) right_caps_.push_back(c.capsule);
+  }
+  wrap_z_low_ = fw::tip_position(left_, kWrap[kLow])(2);
+  wrap_z_high_ = fw::tip_position(left_, kWrap[kHigh])(2);
+}
+
+std::vector<std::string> HugSimulator::header() const {
+  std::vector<std::string> h = {"t"};
+  for (const char* m : {"head", "left_wrist", "right_wrist"}) {
+    for (const char* a : {"_x", "_y", "_z"})
+      h.push_back(std::string(m) + a);
+  }
+  h.insert(h.end(), joint_names_.begin(), joint_names_.end());
+  return h;
+}
+
+GeneratedDemo HugSimulator::generate(std::uint64_t seed, const std::string& stream,
+                                     int person_index, int demo_index, int from_class, int to_class,
+                                     bool allow_glitch, double outlier_fraction) const {
+  const auto up = static_cast<std::uint64_t>(person_index);
+  const auto ud = static_cast<std::uint64_t>(demo_index);
+  const std::string pool = from_class == to_class ? "pool" : "switching-people";
+  Rng prng(stream_seed(seed, pool, up, 0, 0));
+  const Person person = draw_person(prng);
+  const std::string label = from_class == to_class
+                                ? classes()[static_cast<std::size_t>(from_class)]
+                                : classes()[static_cast<std::size_t>(from_class)] + "_to_" +
+                                      classes()[static_cast<std::size_t>(to_class)];
+
+  for (std::uint64_t attempt = 0; attempt < 50; ++attempt) {
+    Rng r(stream_seed(seed, stream + "/" + label, up, ud, attempt));
+    // --- robot plan --------------------------------------------------------------------------
+    RobotPlan plan;
+    const double duration = r.uniform(2.0, 5.0);
+    plan.t0 = r.uniform(0.0, 0.06) * duration;
+    plan.tm = r.uniform(0.72, 0.85) * duration;
+    plan.kappa = r.uniform(0.85, 1.15);
+    plan.switching = from_class != to_class;
+    if (plan.switching) {
+      // The switch starts 25-55 % into the robot's motion and blends over 0.9-1.5 s (Baxter's
+      // joints move at most 1.5 rad/s).
+      plan.switch_t = plan.t0 + r.uniform(0.25, 0.55) * plan.tm;
+      plan.switch_duration = r.uniform(0.9, 1.5);
+    }
+    for (int arm = 0; arm < 2; ++arm) {
+      const auto& chain = arm == 0 ? left_ : right_;
+      const Q7 mirror = arm == 0 ? Q7::Ones() : kMirror;
+      const double amplitude = r.uniform(0.9, 1.1);
+      Q7 rest_noise;
+      for (int j = 0; j < 7; ++j)
+        rest_noise(j) = r.normal(0.02);
+      const Q7 rest = clamp_to_limits(mirror.cwiseProduct(kReady) + rest_noise, chain);
+      for (int k = 0; k < 2; ++k) {
+        const int cls = k == 0 ? from_class : to_class;
+        const Level lvl = kClassLevels[cls][arm];
+        Q7 n_open, n_wrap;
+        for (int j = 0; j < 7; ++j)
+          n_open(j) = r.normal(0.04);
+        for (int j = 0; j < 7; ++j)
+          n_wrap(j) = r.normal(0.04);
+        const Q7 open = rest + mirror.cwiseProduct(amplitude * (kOpen[lvl] - kReady)) + n_open;
+        const Q7 wrap = clamp_to_limits(
+            rest + mirror.cwiseProduct(amplitude * (kWrap[lvl] - kReady)) + n_wrap, chain);
+        ArmPath& p = plan.path[k][arm];
+        p.rest = rest;
+        p.wrap = wrap;
+        p.via = clamp_to_limits(2.0 * open - 0.5 * (rest + wrap), chain);
+      }
+    }
+    // --- person, per demo --------------------------------------------------------------------
+    const double lag = std::max(0.03, person.lag + r.normal(0.03));
+    double wob_a[9], wob_f[9], wob_p[9];
+    for (int k = 0; k < 9; ++k) {
+      wob_a[k] = r.uniform(0.002, 0.006);
+      wob_f[k] = r.uniform(0.3, 1.2);
+      wob_p[k] = r.uniform(0.0, 2.0 * kPi);
+    }
+    const bool glitch = allow_glitch && r.uniform() < outlier_fraction;
+
+    const int frames = static_cast<int>(std::lround(duration * rate_hz_)) + 1;
+    GeneratedDemo out;
+    out.table.resize(frames, 1 + 9 + 14);
+    double min_clear = 1e9;
+    double max_ratio = 0.0;
+    Q7 prev_l = Q7::Zero(), prev_r = Q7::Zero();
+    fw::ChainFrames<double, 7> fl, fr;
+    for (int i = 0; i < frames; ++i) {
+      const double t = static_cast<double>(i) / rate_hz_;
+      Q7 ql, qr;
+      plan.q(t, ql, qr);
+      // Arm-arm clearance on the commanded configuration.
+      fw::forward_kinematics(left_, ql, fl);
+      fw::forward_kinematics(right_, qr, fr);
+      for (const auto& cl : left_caps_) {
+        V3 a1, b1;
+        fw::capsule_in_root(fl, cl, a1, b1);
+        for (const auto& cr : right_caps_) {
+          V3 a2, b2;
+          fw::capsule_in_root(fr, cr, a2, b2);
+          min_clear = std::min(min_clear, capsule_clearance(a1, b1, cl.radius, a2, b2, cr.radius));
+        }
+      }
+      if (i > 0) {
+        for (int j = 0; j < 7; ++j) {
+          const auto uj = static_cast<std::size_t>(j);
+          max_ratio = std::max(max_ratio,
+                               std::abs(ql(j) - prev_l(j)) * rate_hz_ / left_.limit[uj].velocity);
+          max_ratio = std::max(max_ratio,
+                               std::abs(qr(j) - prev_r(j)) * rate_hz_ / right_.limit[uj].velocity);
+        }
+      }
+      prev_l = ql;
+      prev_r = qr;
+
+      // The person responds to where the robot was `lag` seconds ago.
+      const double tl = t - lag;
+      Q7 lql, lqr;
+      plan.q(tl, lql, lqr);
+      const double s = std::pow(plan.sigma(tl), person.gamma);
+      const double zl = fw::tip_position(left_, lql)(2);
+      const double zr = fw::tip_position(right_, lqr)(2);
+      const double span = wrap_z_high_ - wrap_z_low_;
+      const double a_left = std::clamp((zl - wrap_z_low_) / span, 0.0, 1.0);
+      const double a_right = std::clamp((zr - wrap_z_low_) / span, 0.0, 1.0);
+
+      const double xc = person.distance + 0.11 - person.lean * s;
+      const double yc = person.y_offset;
+      const double zsh = kFloorZ + 0.818 * person.height - 0.02 * s;
+      V3 wrist[2];
+      for (int h = 0; h < 2; ++h) {  // h = 0: person's left hand (robot's right side, -y)
+        const double side = h == 0 ? -1.0 : 1.0;
+        const double a = h == 0 ? a_left : a_right;
+        const double dz = h == 0 ? person.dz_left : person.dz_right;
+        const V3 shoulder(xc, yc + side * person.shoulder_half, zsh);
+        const V3 rest(xc - 0.22, yc + side * (person.shoulder_half + 0.05), zsh - 0.40);
+        const V3 over_shoulder(0.00, side * 0.20, 0.56 + dz);  // over the robot's shoulder
+        const V3 under_arm(0.02, side * 0.32, 0.06 + dz);      // under its arm, round its waist
+        const V3 goal = lerp(rest, lerp(under_arm, over_shoulder, a), s);
+        V3 reach = goal - shoulder;
+        const double n = reach.norm();
+        if (n > person.arm_length) reach *= person.arm_length / n;
+        wrist[h] = shoulder + reach;
+      }
+      const V3 head(xc - 1.3 * person.lean * s, yc + person.head_side * (a_left - a_right) * s,
+                    kFloorZ + person.height + 0.03 - 0.05 * s);
+
+      double obs[9] = {head(0),     head(1),     head(2),     wrist[0](0), wrist[0](1),
+                       wrist[0](2), wrist[1](0), wrist[1](1), wrist[1](2)};
+      for (int k = 0; k < 9; ++k) {
+        obs[k] += wob_a[k] * std::sin(2.0 * kPi * wob_f[k] * t + wob_p[k]);
+        obs[k] += r.normal(0.001);  // motion-capture noise, 1 mm
+      }
+      out.table(i, 0) = t;
+      for (int k = 0; k < 9; ++k)
+        out.table(i, 1 + k) = obs[k];
+      for (int j = 0; j < 7; ++j) {
+        out.table(i, 10 + j) = ql(j);
+        out.table(i, 17 + j) = qr(j);
+      }
+    }
+    // Arms closer than 2 cm, or a joint faster than its URDF velocity limit: draw it again.
+    if (min_clear < 0.02 || max_ratio > 1.0) continue;
+
+    out.truth.label = label;
+    out.truth.duration_s = duration;
+    out.truth.lag_s = lag;
+    out.truth.height_m = person.height;
+    out.truth.distance_m = person.distance;
+    out.truth.arm_length_m = person.arm_length;
+    out.truth.switch_phase = plan.switching ? plan.sigma(plan.switch_t) : -1.0;
+    out.truth.min_arm_clearance_m = min_clear;
+    out.truth.max_speed_ratio = max_ratio;
+    if (glitch) {
+      // A glitching marker: one coordinate jumps 0.3-0.6 m for 4-12 frames (a swapped or
+      // reflected marker), the kind of outlier the trainer's 4-sigma rule removes.
+      const int col = r.integer(0, 8);
+      const int len = r.integer(4, 12);
+      const int start = r.integer(frames / 5, (4 * frames) / 5 - len);
+      const double off = (r.uniform() < 0.5 ? -1.0 : 1.0) * r.uniform(0.3, 0.6);
+      for (int i = start; i < start + len; ++i)
+        out.table(i, 1 + col) += off;
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "%s@%.3fs+%d",
+                    header()[static_cast<std::size_t>(1 + col)].c_str(),
+                    static_cast<double>(start) / rate_hz_, len);
+      out.truth.glitch = buf;
+    }
+    return out;
+  }
+  throw std::runtime_error("synth: could not draw a demo within clearance and speed limits for " +
+                           label);
+}
+
+SynthResult synthesize(const SynthOptions& o, const RobotDescription& robot) {
+  if (o.participants < 1 || o.demos_per_class < 1 || o.switching_demos < 0 ||
+      o.switching_participants < 1 || !(o.rate_hz > 0)) {
+    throw std::invalid_argument(
+        "synth: participants, demos per class and switching people must "
+        "be >= 1, switching demos >= 0, rate > 0");
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const HugSimulator sim(robot, o.rate_hz);
+  SynthResult res;
+  res.header = sim.header();
+  namespace fs = std::filesystem;
+  char name[64];
+  auto emit = [&](GeneratedDemo&& g, const fs::path& rel, const std::string& person) {
+    fs::create_directories((o.out / rel).parent_path());
+    write_csv(o.out / rel, res.header, g.table, 6);
+    g.truth.file = rel.generic_string();
+    g.truth.person = person;
+    res.demos.push_back(std::move(g.truth));
+  };
+  const auto& cls = HugSimulator::classes();
+  for (int c = 0; c < static_cast<int>(cls.size()); ++c) {
+    for (int p = 0; p < o.participants; ++p) {
+      for (int d = 0; d < o.demos_per_class; ++d) {
+        std::snprintf(name, sizeof name, "p%02d_d%02d.csv", p + 1, d + 1);
+        emit(sim.generate(o.seed, "demo", p, d, c, c, true, o.outlier_fraction),
+             fs::path(cls[static_cast<std::size_t>(c)]) / name, "p" + std::to_string(p + 1));
+      }
+    }
+  }
+  const int transitions[2][2] = {{0, 2}, {2, 0}};
+  for (const auto& tr : transitions) {
+    for (int k = 0; k < o.switching_demos; ++k) {
+      const int p = k % o.switching_participants;
+      const int d = k / o.switching_participants;
+      std::snprintf(name, sizeof name, "s%02d_d%02d.csv", p + 1, d + 1);
+      const std::string folder =
+          cls[static_cast<std::size_t>(tr[0])] + "_to_" + cls[static_cast<std::size_t>(tr[1])];
+      emit(sim.generate(o.seed, "switch", p, d, tr[0], tr[1], false, 0.0),
+           fs::path("switching") / folder / name, "s" + std::to_string(p + 1));
+    }
+  }
+  // Ground truth of what was drawn, for documentation and tests (not read by the trainer).
+  std::ofstream truth(o.out / "synth_truth.csv", std::ios::trunc);
+  truth << "file,label,person,duration_s,lag_s,height_m,distance_m,arm_length_m,switch_phase,"
+           "glitch,min_arm_clearance_m,max_speed_ratio\n";
+  for (const auto& d : res.demos) {
+    char line[512];
+    std::snprintf(line, sizeof line, "%s,%s,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%s,%.4f,%.4f\n",
+                  d.file.c_str(), d.label.c_str(), d.person.c_str(), d.duration_s, d.lag_s,
+                  d.height_m, d.distance_m, d.arm_length_m, d.switch_phase, d.glitch.c_str(),
+                  d.min_arm_clearance_m, d.max_speed_ratio);
+    truth << line;
+  }
+  if (!truth)
+    throw std::runtime_error("synth: cannot write " + (o.out / "synth_truth.csv").string());
+  res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return res;
+}
+
+}  // namespace bbip::host
