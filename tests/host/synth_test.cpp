@@ -1,0 +1,293 @@
+// The hug simulator: determinism, shapes, joint limits, arm clearance, class structure.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "bbip/host/dataset.hpp"
+#include "bbip/host/geometry.hpp"
+#include "bbip/host/synth.hpp"
+#include "bbip/host/urdf_model.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using bbip::host::SynthOptions;
+using Q7 = Eigen::Matrix<double, 7, 1>;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::map<std::string, std::string> tree(const fs::path& root) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(root)) {
+    if (e.is_regular_file()) out[fs::relative(e.path(), root).generic_string()] = slurp(e.path());
+  }
+  return out;
+}
+
+const bbip::host::RobotDescription& robot() {
+  static const auto r = bbip::host::load_default_robot();
+  return r;
+}
+
+// A small dataset shared by the tests of this file (generated once).
+const fs::path& small_dataset() {
+  static const fs::path dir = [] {
+    // One folder per process: ctest runs each test of this file as its own process, in parallel.
+    const fs::path d =
+        fs::temp_directory_path() / ("bbip_synth_test_small_" + std::to_string(::getpid()));
+    fs::remove_all(d);
+    SynthOptions o;
+    o.out = d;
+    o.seed = 11;
+    o.participants = 4;
+    o.demos_per_class = 4;
+    o.switching_demos = 6;
+    o.switching_participants = 3;
+    bbip::host::synthesize(o, robot());
+    return d;
+  }();
+  return dir;
+}
+
+bbip::host::ColumnSpec default_columns() {
+  bbip::host::HugSimulator sim(robot());
+  auto h = sim.header();
+  return {{h.begin() + 1, h.begin() + 10}, {h.begin() + 10, h.end()}};
+}
+
+TEST(Synth, SameSeedSameBytes) {
+  const fs::path a = fs::temp_directory_path() / "bbip_synth_det_a";
+  const fs::path b = fs::temp_directory_path() / "bbip_synth_det_b";
+  fs::remove_all(a);
+  fs::remove_all(b);
+  SynthOptions o;
+  o.participants = 2;
+  o.demos_per_class = 2;
+  o.switching_demos = 2;
+  o.seed = 5;
+  o.out = a;
+  bbip::host::synthesize(o, robot());
+  o.out = b;
+  bbip::host::synthesize(o, robot());
+  const auto ta = tree(a), tb = tree(b);
+  ASSERT_EQ(ta.size(), 3u * 4u + 2u * 2u + 1u);
+  EXPECT_TRUE(ta == tb);
+  // Another seed writes other bytes.
+  o.seed = 6;
+  o.out = b;
+  fs::remove_all(b);
+  bbip::host::synthesize(o, robot());
+  EXPECT_NE(tree(b).at("middle/p01_d01.csv"), ta.at("middle/p01_d01.csv"));
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+TEST(Synth, DemoDoesNotDependOnDatasetSize) {
+  // Counter-based streams: p02_d03 of class `middle` is the same file in any dataset size.
+  bbip::host::HugSimulator sim(robot());
+  const auto g1 = sim.generate(11, "demo", 1, 2, 1, 1, true, 0.02);
+  const auto t = bbip::host::read_csv(small_dataset() / "middle/p02_d03.csv");
+  ASSERT_EQ(t.values.rows(), g1.table.rows());
+  EXPECT_LT((t.values - g1.table).cwiseAbs().maxCoeff(), 5e-7);  // 6 decimals in the file
+}
+
+TEST(Synth, ShapesAndTiming) {
+  const auto ds = bbip::host::read_dataset(small_dataset(), default_columns());
+  EXPECT_EQ(ds.classes, (std::vector<std::string>{"left_high", "middle", "right_high"}));
+  EXPECT_EQ(ds.demos.size(), 3u * 16u);
+  EXPECT_EQ(ds.transitions,
+            (std::vector<std::string>{"left_high_to_right_high", "right_high_to_left_high"}));
+  EXPECT_EQ(ds.switching.size(), 12u);
+  for (const auto* list : {&ds.demos, &ds.switching}) {
+    for (const auto& d : *list) {
+      EXPECT_EQ(d.observed.cols(), 9);
+      EXPECT_EQ(d.controlled.cols(), 14);
+      EXPECT_GE(d.frames(), 241u);  // 2 s at 120 Hz
+      EXPECT_LE(d.frames(), 601u);  // 5 s
+      EXPECT_EQ(d.t(0), 0.0);
+      for (Eigen::Index i = 1; i < d.t.size(); ++i) {
+        ASSERT_NEAR(d.t(i) - d.t(i - 1), 1.0 / 120.0, 2e-6);
+      }
+    }
+  }
+}
+
+TEST(Synth, WithinJointLimitsAndArmsApart) {
+  const auto ds = bbip::host::read_dataset(small_dataset(), default_columns());
+  const auto left = robot().chains[0].to_arm_chain<7>();
+  const auto right = robot().chains[1].to_arm_chain<7>();
+  std::vector<bbip::fw::Capsule<double>> lc, rc;
+  for (const auto& c : robot().chains[0].capsules) {
+    if (c.capsule.link >= 1) lc.push_back(c.capsule);
+  }
+  for (const auto& c : robot().chains[1].capsules) {
+    if (c.capsule.link >= 1) rc.push_back(c.capsule);
+  }
+  double min_clear = 1e9;
+  for (const auto* list : {&ds.demos, &ds.switching}) {
+    for (const auto& d : *list) {
+      for (Eigen::Index i = 0; i < d.controlled.rows(); ++i) {
+        const Q7 ql = d.controlled.row(i).head<7>().transpose();
+        const Q7 qr = d.controlled.row(i).tail<7>().transpose();
+        for (std::size_t j = 0; j < 7; ++j) {
+          ASSERT_GE(ql(static_cast<int>(j)), left.limit[j].lower) << d.path;
+          ASSERT_LE(ql(static_cast<int>(j)), left.limit[j].upper) << d.path;
+          ASSERT_GE(qr(static_cast<int>(j)), right.limit[j].lower) << d.path;
+          ASSERT_LE(qr(static_cast<int>(j)), right.limit[j].upper) << d.path;
+        }
+        if (i % 4 != 0) continue;
+        bbip::fw::ChainFrames<double, 7> fl, fr;
+        bbip::fw::forward_kinematics(left, ql, fl);
+        bbip::fw::forward_kinematics(right, qr, fr);
+        for (const auto& a : lc) {
+          for (const auto& b : rc) {
+            bbip::fw::Vec3<double> a1, b1, a2, b2;
+            bbip::fw::capsule_in_root(fl, a, a1, b1);
+            bbip::fw::capsule_in_root(fr, b, a2, b2);
+            min_clear = std::min(min_clear,
+                                 bbip::host::capsule_clearance(a1, b1, a.radius, a2, b2, b.radius));
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(min_clear, 0.0);  // no interpenetration (the simulator keeps >= 2 cm)
+}
+
+// Mean (left wrist z - right wrist z) over a window of each demo's frames, per class.
+std::map<std::string, std::vector<double>> wrist_height_difference(const bbip::host::Dataset& ds,
+                                                                   double from, double to) {
+  std::map<std::string, std::vector<double>> out;
+  for (const auto& d : ds.demos) {
+    const auto n = static_cast<Eigen::Index>(d.frames());
+    const auto i0 = static_cast<Eigen::Index>(from * static_cast<double>(n));
+    const auto i1 = std::max(i0 + 1, static_cast<Eigen::Index>(to * static_cast<double>(n)));
+    double acc = 0.0;
+    for (Eigen::Index i = i0; i < i1; ++i)
+      acc += d.observed(i, 5) - d.observed(i, 8);
+    out[d.label].push_back(acc / static_cast<double>(i1 - i0));
+  }
+  return out;
+}
+
+TEST(Synth, ClassesSeparateLateAndOverlapEarly) {
+  const auto ds = bbip::host::read_dataset(small_dataset(), default_columns());
+  // Late in the hug the person's hands are at class-specific heights (measured on 6 people x 6
+  // demos, seed 1: left_high +0.43 +- 0.04 m, middle +0.02 +- 0.06, right_high -0.39 +- 0.06)...
+  const auto late = wrist_height_difference(ds, 0.8, 1.0);
+  double middle_mean = 0.0;
+  for (double v : late.at("left_high"))
+    EXPECT_GT(v, 0.2);
+  for (double v : late.at("right_high"))
+    EXPECT_LT(v, -0.2);
+  for (double v : late.at("middle")) {
+    EXPECT_LT(std::abs(v), 0.2);
+    middle_mean += v / static_cast<double>(late.at("middle").size());
+  }
+  EXPECT_LT(std::abs(middle_mean), 0.08);
+  // ...while at the very start the classes look alike (the observation does not yet tell).
+  const auto early = wrist_height_difference(ds, 0.0, 0.05);
+  for (const auto& [label, values] : early) {
+    for (double v : values)
+      EXPECT_LT(std::abs(v), 0.03) << label;
+  }
+}
+
+TEST(Synth, SwitchingDemosEndInTheOtherClass) {
+  const auto ds = bbip::host::read_dataset(small_dataset(), default_columns());
+  const auto left = robot().chains[0].to_arm_chain<7>();
+  const auto right = robot().chains[1].to_arm_chain<7>();
+  for (const auto& d : ds.switching) {
+    const Eigen::Index last = d.controlled.rows() - 1;
+    const double zl =
+        bbip::fw::tip_position(left, Q7(d.controlled.row(last).head<7>().transpose()))(2);
+    const double zr =
+        bbip::fw::tip_position(right, Q7(d.controlled.row(last).tail<7>().transpose()))(2);
+    const double person = d.observed(last, 5) - d.observed(last, 8);
+    if (d.label == "left_high_to_right_high") {
+      EXPECT_LT(zl, zr - 0.2) << d.path;  // robot ends right-high
+      EXPECT_LT(person, -0.1) << d.path;  // and so does the person
+    } else {
+      EXPECT_GT(zl, zr + 0.2) << d.path;
+      EXPECT_GT(person, 0.1) << d.path;
+    }
+  }
+}
+
+// First time (s) a signal is more than `threshold` away from its first value.
+double onset(const Eigen::MatrixXd& xyz, double threshold) {
+  for (Eigen::Index i = 0; i < xyz.rows(); ++i) {
+    if ((xyz.row(i) - xyz.row(0)).norm() > threshold) return static_cast<double>(i) / 120.0;
+  }
+  return 1e9;
+}
+
+TEST(Synth, PersonRespondsAfterTheRobotWithTheDrawnLag) {
+  // Over many demos, the person's hands start moving after the robot's end effectors, and the
+  // delay grows with the drawn reaction lag.
+  bbip::host::HugSimulator sim(robot());
+  const auto left = robot().chains[0].to_arm_chain<7>();
+  std::vector<double> delay, lag;
+  for (int d = 0; d < 80; ++d) {
+    auto g = sim.generate(21, "demo", d % 8, d / 8, d % 3, d % 3, false, 0.0);
+    const Eigen::Index n = g.table.rows();
+    Eigen::MatrixXd ee(n, 3);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      ee.row(i) =
+          bbip::fw::tip_position(left, Q7(g.table.row(i).segment<7>(10).transpose())).transpose();
+    }
+    Eigen::MatrixXd wrist = g.table.middleCols(7, 3);
+    const double t_robot = onset(ee, 0.025);
+    const double t_person = onset(wrist, 0.025);
+    EXPECT_GT(t_person, t_robot) << "demo " << d;
+    delay.push_back(t_person - t_robot);
+    lag.push_back(g.truth.lag_s);
+  }
+  const Eigen::Map<Eigen::VectorXd> a(delay.data(), static_cast<Eigen::Index>(delay.size()));
+  const Eigen::Map<Eigen::VectorXd> b(lag.data(), static_cast<Eigen::Index>(lag.size()));
+  const Eigen::VectorXd ac = a.array() - a.mean();
+  const Eigen::VectorXd bc = b.array() - b.mean();
+  const double corr = ac.dot(bc) / (ac.norm() * bc.norm());
+  std::printf("onset delay %.3f s mean, correlation with the drawn lag %.2f\n", a.mean(), corr);
+  // The onset also depends on the person's progress warp and geometry, so the relation is
+  // r ~ 0.5 by construction; r > 0.35 over 80 demos rejects "no relation" at p < 0.002.
+  EXPECT_GT(corr, 0.35);
+}
+
+TEST(Synth, GlitchesAreInjectedAndRecorded) {
+  bbip::host::HugSimulator sim(robot());
+  const auto clean = sim.generate(9, "demo", 0, 0, 1, 1, true, 0.0);
+  const auto dirty = sim.generate(9, "demo", 0, 0, 1, 1, true, 1.0);
+  EXPECT_TRUE(clean.truth.glitch.empty());
+  ASSERT_FALSE(dirty.truth.glitch.empty());
+  const double jump = (dirty.table - clean.table).cwiseAbs().maxCoeff();
+  EXPECT_GE(jump, 0.3);
+  EXPECT_LE(jump, 0.6 + 1e-9);
+  // Only observed columns, only 4-12 frames.
+  const Eigen::MatrixXd diff = (dirty.table - clean.table).cwiseAbs();
+  EXPECT_EQ(diff.rightCols(14).maxCoeff(), 0.0);
+  const auto changed = (diff.array() > 1e-12).count();
+  EXPECT_GE(changed, 4);
+  EXPECT_LE(changed, 12);
+  // The dataset's truth file lists them.
+  const auto truth = slurp(small_dataset() / "synth_truth.csv");
+  EXPECT_NE(truth.find("file,label,person,duration_s"), std::string::npos);
+}
+
+TEST(Synth, RejectsBadOptions) {
+  SynthOptions o;
+  o.out = fs::temp_directory_path() / "bbip_synth_bad";
+  o.participants = 0;
+  EXPECT_THROW(bbip::host::synthesize(o, robot()), std::invalid_argument);
+}
+
+}  // namespace
