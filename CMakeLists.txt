@@ -18,6 +18,7 @@ include(cmake/BbipCompileOptions.cmake)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
+add_subdirectory(model_blob)
 add_subdirectory(firmware)
 if(BBIP_BUILD_HOST_TOOLS)
   add_subdirectory(host_tools)

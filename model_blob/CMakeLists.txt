@@ -1,0 +1,10 @@
+# The model blob: format header (shared), verifier and views (firmware side, no heap, no
+# exceptions), writer (host).
+add_library(bbip_blob_verify STATIC src/verify.cpp)
+target_include_directories(bbip_blob_verify PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(bbip_blob_verify PRIVATE bbip_warnings bbip_firmware_flags bbip_fp_policy)
+
+if(BBIP_BUILD_HOST_TOOLS)
+  add_library(bbip_blob_writer STATIC src/writer.cpp)
+  target_link_libraries(bbip_blob_writer PUBLIC bbip_blob_verify PRIVATE bbip_warnings)
+endif()

@@ -1,0 +1,132 @@
+// The bbip model blob: the one definition of the wire format, shared by the host writer and the
+// firmware verifier. FORMAT.md beside this folder documents it byte by byte.
+//
+// Everything is little-endian; every multi-byte field is read and written with memcpy (no
+// unaligned or type-punned loads). Firmware-safe: no heap, no exceptions, constexpr tables.
+#pragma once
+
+#include <bit>
+#include <cstddef>
+#include <cstdint>
+
+namespace bbip::blob {
+
+static_assert(std::endian::native == std::endian::little,
+              "the blob is little-endian and read in place; add byte swapping for BE targets");
+
+inline constexpr std::uint8_t kMagic[8] = {'B', 'B', 'I', 'P', 'M', 'D', 'L', 0};
+inline constexpr std::uint16_t kVersionMajor = 1;  // incompatible layout changes
+inline constexpr std::uint16_t kVersionMinor = 0;  // compatible additions (new optional sections)
+inline constexpr std::uint32_t kHeaderSize = 64;
+inline constexpr std::uint32_t kSectionEntrySize = 32;
+inline constexpr std::uint32_t kAlignment = 16;  // every section's offset
+inline constexpr std::uint32_t kMaxSections = 64;
+
+enum class ScalarType : std::uint32_t { kFloat32 = 1 };
+
+// Element type of a section's payload.
+enum class ElementType : std::uint16_t {
+  kFloat32 = 1,  // IEEE 754 binary32, rows x cols, row-major
+  kUint32 = 2,   // rows x cols, row-major
+  kStrings = 3,  // `rows` NUL-terminated UTF-8 strings back to back (cols = 0)
+};
+
+inline constexpr std::uint16_t kSectionMandatory = 1u << 0;
+
+constexpr std::uint32_t fourcc(char a, char b, char c, char d) {
+  return static_cast<std::uint32_t>(static_cast<unsigned char>(a)) |
+         static_cast<std::uint32_t>(static_cast<unsigned char>(b)) << 8 |
+         static_cast<std::uint32_t>(static_cast<unsigned char>(c)) << 16 |
+         static_cast<std::uint32_t>(static_cast<unsigned char>(d)) << 24;
+}
+
+// Section tags of version 1.0. `index` distinguishes per-class sections.
+namespace tag {
+inline constexpr std::uint32_t kDims = fourcc('D', 'I', 'M', 'S');      // u32 1 x (5 + C)
+inline constexpr std::uint32_t kNames = fourcc('N', 'A', 'M', 'E');     // strings: C + Do + Dc
+inline constexpr std::uint32_t kBasis = fourcc('B', 'A', 'S', 'I');     // f32 1 x (B + 1)
+inline constexpr std::uint32_t kEnsemble = fourcc('E', 'N', 'S', 'M');  // f32 E_c x S, index c
+inline constexpr std::uint32_t kPriors = fourcc('P', 'R', 'I', 'O');    // f32 C x 5
+inline constexpr std::uint32_t kMeasurementNoise = fourcc('M', 'N', 'O', 'I');  // f32 Do x Do
+inline constexpr std::uint32_t kProcessNoise = fourcc('P', 'N', 'O', 'I');      // f32 2 x 2
+inline constexpr std::uint32_t kLdaMean = fourcc('L', 'D', 'A', 'X');           // f32 1 x Do
+inline constexpr std::uint32_t kLdaProjection = fourcc('L', 'D', 'A', 'W');     // f32 Do x k
+inline constexpr std::uint32_t kLdaCoef = fourcc('L', 'D', 'A', 'B');           // f32 C x k
+inline constexpr std::uint32_t kLdaIntercept = fourcc('L', 'D', 'A', '0');      // f32 1 x C
+inline constexpr std::uint32_t kMetadata = fourcc('M', 'E', 'T', 'A');  // strings (optional)
+// Reserved for the safety gate (minor version 1.1+): robot chains and capsules.
+inline constexpr std::uint32_t kRobotChains = fourcc('R', 'O', 'B', 'O');
+inline constexpr std::uint32_t kCapsules = fourcc('C', 'A', 'P', 'S');
+}  // namespace tag
+
+// Byte offsets of the header fields.
+namespace hdr {
+inline constexpr std::size_t kMagic = 0;          // u8[8]
+inline constexpr std::size_t kMajor = 8;          // u16
+inline constexpr std::size_t kMinor = 10;         // u16
+inline constexpr std::size_t kHeaderSize = 12;    // u32 = 64
+inline constexpr std::size_t kTotalSize = 16;     // u32, the whole blob
+inline constexpr std::size_t kScalarType = 20;    // u32 ScalarType
+inline constexpr std::size_t kNumClasses = 24;    // u32 C
+inline constexpr std::size_t kObserved = 28;      // u32 Do
+inline constexpr std::size_t kControlled = 32;    // u32 Dc
+inline constexpr std::size_t kBasis = 36;         // u32 B (per DoF)
+inline constexpr std::size_t kMembers = 40;       // u32 E = sum of E_c
+inline constexpr std::size_t kLdaRank = 44;       // u32 k
+inline constexpr std::size_t kSectionCount = 48;  // u32
+inline constexpr std::size_t kTableOffset = 52;   // u32
+inline constexpr std::size_t kTableCrc = 56;      // u32 CRC-32 of the section table = model id
+inline constexpr std::size_t kHeaderCrc = 60;     // u32 CRC-32 of bytes [0, 60)
+}  // namespace hdr
+
+// Byte offsets inside one 32-byte section table entry.
+namespace sec {
+inline constexpr std::size_t kTag = 0;     // u32 fourcc
+inline constexpr std::size_t kType = 4;    // u16 ElementType
+inline constexpr std::size_t kFlags = 6;   // u16 kSectionMandatory | ...
+inline constexpr std::size_t kOffset = 8;  // u32 from the start of the blob, 16-aligned
+inline constexpr std::size_t kSize = 12;   // u32 payload bytes
+inline constexpr std::size_t kRows = 16;   // u32
+inline constexpr std::size_t kCols = 20;   // u32
+inline constexpr std::size_t kIndex = 24;  // u32 class index for per-class sections, else 0
+inline constexpr std::size_t kCrc = 28;    // u32 CRC-32 of the payload
+}  // namespace sec
+
+// State layout of one ensemble member: [phase, phase velocity, weights], weights DoF-major
+// (observed DoFs first, then controlled, each B weights).
+constexpr std::uint32_t state_size(std::uint32_t dofs, std::uint32_t basis) {
+  return 2u + dofs * basis;
+}
+
+// CRC-32/ISO-HDLC (the zlib/PNG CRC): reflected polynomial 0xEDB88320, init and xorout
+// 0xFFFFFFFF. check("123456789") = 0xCBF43926.
+namespace detail {
+struct CrcTable {
+  std::uint32_t v[256];
+};
+constexpr CrcTable make_crc_table() {
+  CrcTable t{};
+  for (std::uint32_t i = 0; i < 256; ++i) {
+    std::uint32_t c = i;
+    for (int k = 0; k < 8; ++k)
+      c = ((c & 1u) != 0u) ? (0xEDB88320u ^ (c >> 1)) : (c >> 1);
+    t.v[i] = c;
+  }
+  return t;
+}
+inline constexpr CrcTable kCrcTable = make_crc_table();
+}  // namespace detail
+
+constexpr std::uint32_t crc32_update(std::uint32_t state, const std::uint8_t* data,
+                                     std::size_t size) {
+  for (std::size_t i = 0; i < size; ++i) {
+    state = detail::kCrcTable.v[(state ^ data[i]) & 0xFFu] ^ (state >> 8);
+  }
+  return state;
+}
+
+constexpr std::uint32_t crc32(const std::uint8_t* data, std::size_t size) {
+  return crc32_update(0xFFFFFFFFu, data, size) ^ 0xFFFFFFFFu;
+}
+
+}  // namespace bbip::blob

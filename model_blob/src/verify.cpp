@@ -1,0 +1,510 @@
+#include "bbip/blob/verify.hpp"
+
+namespace bbip::blob {
+namespace {
+
+std::uint16_t rd16(const std::uint8_t* p) {
+  std::uint16_t v = 0;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+std::uint32_t rd32(const std::uint8_t* p) {
+  std::uint32_t v = 0;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+float rdf(const std::uint8_t* p) {
+  float v = 0.0f;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+bool finite(float v) {
+  return v == v && v - v == 0.0f;
+}
+
+struct Entry {
+  std::uint32_t tag, offset, size, rows, cols, index, crc;
+  std::uint16_t type, flags;
+};
+
+Entry read_entry(const std::uint8_t* p) {
+  Entry e{};
+  e.tag = rd32(p + sec::kTag);
+  e.type = rd16(p + sec::kType);
+  e.flags = rd16(p + sec::kFlags);
+  e.offset = rd32(p + sec::kOffset);
+  e.size = rd32(p + sec::kSize);
+  e.rows = rd32(p + sec::kRows);
+  e.cols = rd32(p + sec::kCols);
+  e.index = rd32(p + sec::kIndex);
+  e.crc = rd32(p + sec::kCrc);
+  return e;
+}
+
+struct Known {
+  std::uint32_t tag;
+  ElementType type;
+  bool per_class;
+  bool required;
+};
+constexpr Known kKnown[] = {
+    {tag::kDims, ElementType::kUint32, false, true},
+    {tag::kNames, ElementType::kStrings, false, true},
+    {tag::kBasis, ElementType::kFloat32, false, true},
+    {tag::kEnsemble, ElementType::kFloat32, true, true},
+    {tag::kPriors, ElementType::kFloat32, false, true},
+    {tag::kMeasurementNoise, ElementType::kFloat32, false, true},
+    {tag::kProcessNoise, ElementType::kFloat32, false, true},
+    {tag::kLdaMean, ElementType::kFloat32, false, true},
+    {tag::kLdaProjection, ElementType::kFloat32, false, true},
+    {tag::kLdaCoef, ElementType::kFloat32, false, true},
+    {tag::kLdaIntercept, ElementType::kFloat32, false, true},
+    {tag::kMetadata, ElementType::kStrings, false, false},
+};
+
+const Known* find_known(std::uint32_t t) {
+  for (const auto& k : kKnown) {
+    if (k.tag == t) return &k;
+  }
+  return nullptr;
+}
+
+Status fail(Status s, Diagnostic* diag, std::uint32_t t = 0, std::uint32_t index = 0) {
+  if (diag != nullptr) {
+    diag->tag = t;
+    diag->index = index;
+  }
+  return s;
+}
+
+// Strings payload: exactly `rows` NUL-terminated strings filling `size` bytes.
+bool valid_strings(const std::uint8_t* p, std::uint32_t size, std::uint32_t rows) {
+  if (rows == 0) return size == 0;
+  if (size == 0 || p[size - 1] != 0) return false;
+  std::uint32_t nuls = 0;
+  for (std::uint32_t i = 0; i < size; ++i)
+    nuls += (p[i] == 0) ? 1u : 0u;
+  return nuls == rows;
+}
+
+}  // namespace
+
+const char* StringsView::at(std::uint32_t i) const {
+  if (i >= count_) return "";
+  std::uint32_t k = 0;
+  for (std::uint32_t pos = 0; pos < size_; ++pos) {
+    if (k == i) return data_ + pos;
+    if (data_[pos] == 0) ++k;
+  }
+  return "";
+}
+
+const char* status_name(Status s) {
+  switch (s) {
+    case Status::kOk:
+      return "ok";
+    case Status::kShortBuffer:
+      return "short_buffer";
+    case Status::kBadMagic:
+      return "bad_magic";
+    case Status::kUnsupportedMajor:
+      return "unsupported_major_version";
+    case Status::kHeaderCrcMismatch:
+      return "header_crc_mismatch";
+    case Status::kBadHeader:
+      return "bad_header";
+    case Status::kSizeMismatch:
+      return "size_mismatch";
+    case Status::kTableOutOfBounds:
+      return "table_out_of_bounds";
+    case Status::kTableCrcMismatch:
+      return "table_crc_mismatch";
+    case Status::kSectionOutOfBounds:
+      return "section_out_of_bounds";
+    case Status::kSectionMisaligned:
+      return "section_misaligned";
+    case Status::kSectionOverlap:
+      return "section_overlap";
+    case Status::kSectionWrongSize:
+      return "section_wrong_size";
+    case Status::kSectionCrcMismatch:
+      return "section_crc_mismatch";
+    case Status::kUnknownMandatorySection:
+      return "unknown_mandatory_section";
+    case Status::kDuplicateSection:
+      return "duplicate_section";
+    case Status::kMissingSection:
+      return "missing_section";
+    case Status::kInconsistentDims:
+      return "inconsistent_dims";
+    case Status::kDimensionMismatch:
+      return "dimension_mismatch";
+    case Status::kNonFiniteValue:
+      return "non_finite_value";
+    case Status::kInvalidValue:
+      return "invalid_value";
+    case Status::kPriorsNotNormalised:
+      return "priors_not_normalised";
+    case Status::kNoiseNotPositiveDefinite:
+      return "noise_not_positive_definite";
+    case Status::kWorkspaceTooSmall:
+      return "workspace_too_small";
+  }
+  return "unknown_status";
+}
+
+const char* status_message(Status s) {
+  switch (s) {
+    case Status::kOk:
+      return "model verified";
+    case Status::kShortBuffer:
+      return "buffer is shorter than the 64-byte header";
+    case Status::kBadMagic:
+      return "not a bbip model (bad magic)";
+    case Status::kUnsupportedMajor:
+      return "unsupported major format version";
+    case Status::kHeaderCrcMismatch:
+      return "header CRC mismatch (corrupted header)";
+    case Status::kBadHeader:
+      return "unsupported header size, scalar type or class count";
+    case Status::kSizeMismatch:
+      return "total size in the header differs from the buffer size (truncated or trailing bytes)";
+    case Status::kTableOutOfBounds:
+      return "section table out of bounds, misaligned or too long";
+    case Status::kTableCrcMismatch:
+      return "section table CRC mismatch (corrupted table)";
+    case Status::kSectionOutOfBounds:
+      return "a section lies outside the blob";
+    case Status::kSectionMisaligned:
+      return "a section is not 16-byte aligned";
+    case Status::kSectionOverlap:
+      return "a section overlaps the header, the table or another section";
+    case Status::kSectionWrongSize:
+      return "a section's size does not match its shape";
+    case Status::kSectionCrcMismatch:
+      return "a section's CRC does not match its payload (corrupted data)";
+    case Status::kUnknownMandatorySection:
+      return "unknown mandatory section (model needs a newer firmware)";
+    case Status::kDuplicateSection:
+      return "a section appears twice";
+    case Status::kMissingSection:
+      return "a required section is missing";
+    case Status::kInconsistentDims:
+      return "a section's shape disagrees with the model dimensions";
+    case Status::kDimensionMismatch:
+      return "model dimensions differ from the ones this firmware was built for";
+    case Status::kNonFiniteValue:
+      return "NaN or Inf in the model";
+    case Status::kInvalidValue:
+      return "invalid value (negative variance, non-positive basis width or bad names)";
+    case Status::kPriorsNotNormalised:
+      return "class priors are negative or do not sum to 1";
+    case Status::kNoiseNotPositiveDefinite:
+      return "measurement noise R is not symmetric positive definite, or process noise Q not "
+             "symmetric positive semidefinite";
+    case Status::kWorkspaceTooSmall:
+      return "verifier workspace too small for this model";
+  }
+  return "unknown status";
+}
+
+Status peek_dims(const std::uint8_t* data, std::size_t size, Dims* out) {
+  if (data == nullptr || size < kHeaderSize) return Status::kShortBuffer;
+  if (std::memcmp(data + hdr::kMagic, kMagic, sizeof kMagic) != 0) return Status::kBadMagic;
+  if (rd16(data + hdr::kMajor) != kVersionMajor) return Status::kUnsupportedMajor;
+  if (crc32(data, hdr::kHeaderCrc) != rd32(data + hdr::kHeaderCrc)) {
+    return Status::kHeaderCrcMismatch;
+  }
+  out->classes = rd32(data + hdr::kNumClasses);
+  out->observed = rd32(data + hdr::kObserved);
+  out->controlled = rd32(data + hdr::kControlled);
+  out->basis = rd32(data + hdr::kBasis);
+  out->members = rd32(data + hdr::kMembers);
+  out->lda_rank = rd32(data + hdr::kLdaRank);
+  return Status::kOk;
+}
+
+Status verify(const std::uint8_t* data, std::size_t size, const Expected* expected,
+              float* workspace, std::size_t workspace_floats, ModelView* out, Diagnostic* diag) {
+  if (diag != nullptr) *diag = Diagnostic{};
+  Dims d;
+  if (const Status st = peek_dims(data, size, &d); st != Status::kOk) return fail(st, diag);
+  if (rd32(data + hdr::kHeaderSize) != kHeaderSize ||
+      rd32(data + hdr::kScalarType) != static_cast<std::uint32_t>(ScalarType::kFloat32) ||
+      d.classes == 0 || d.classes > kMaxClasses || d.observed == 0 || d.basis == 0 ||
+      d.members == 0 || d.lda_rank >= d.classes || d.lda_rank > d.observed || d.observed > 4096 ||
+      d.controlled > 4096 || d.basis > 4096) {
+    return fail(Status::kBadHeader, diag);
+  }
+  const std::uint32_t total = rd32(data + hdr::kTotalSize);
+  if (total != size) return fail(Status::kSizeMismatch, diag);
+
+  const std::uint32_t count = rd32(data + hdr::kSectionCount);
+  const std::uint32_t table = rd32(data + hdr::kTableOffset);
+  if (count > kMaxSections || table < kHeaderSize || table % 4 != 0 ||
+      static_cast<std::uint64_t>(table) + static_cast<std::uint64_t>(count) * kSectionEntrySize >
+          total) {
+    return fail(Status::kTableOutOfBounds, diag);
+  }
+  const std::uint32_t table_end = table + count * kSectionEntrySize;
+  if (crc32(data + table, static_cast<std::size_t>(count) * kSectionEntrySize) !=
+      rd32(data + hdr::kTableCrc)) {
+    return fail(Status::kTableCrcMismatch, diag);
+  }
+
+  // Structure of every section: bounds, alignment, size vs shape, overlap, duplicates.
+  for (std::uint32_t i = 0; i < count; ++i) {
+    const Entry e = read_entry(data + table + static_cast<std::size_t>(i) * kSectionEntrySize);
+    if (static_cast<std::uint64_t>(e.offset) + e.size > total) {
+      return fail(Status::kSectionOutOfBounds, diag, e.tag, e.index);
+    }
+    if (e.offset % kAlignment != 0) return fail(Status::kSectionMisaligned, diag, e.tag, e.index);
+    if (e.size > 0 && (e.offset < table_end && e.offset + e.size > table)) {
+      return fail(Status::kSectionOverlap, diag, e.tag, e.index);
+    }
+    if (e.size > 0 && e.offset < kHeaderSize) {
+      return fail(Status::kSectionOverlap, diag, e.tag, e.index);
+    }
+    const Known* k = find_known(e.tag);
+    if (k == nullptr) {
+      if ((e.flags & kSectionMandatory) != 0) {
+        return fail(Status::kUnknownMandatorySection, diag, e.tag, e.index);
+      }
+      continue;  // an optional section from a newer minor version: skipped
+    }
+    if (e.type != static_cast<std::uint16_t>(k->type)) {
+      return fail(Status::kSectionWrongSize, diag, e.tag, e.index);
+    }
+    if (k->type == ElementType::kStrings) {
+      if (e.cols != 0) return fail(Status::kSectionWrongSize, diag, e.tag, e.index);
+    } else {
+      const std::uint64_t want = static_cast<std::uint64_t>(e.rows) * e.cols * 4u;
+      if (want != e.size) return fail(Status::kSectionWrongSize, diag, e.tag, e.index);
+    }
+    for (std::uint32_t j = 0; j < i; ++j) {
+      const Entry f = read_entry(data + table + static_cast<std::size_t>(j) * kSectionEntrySize);
+      if (f.tag == e.tag && f.index == e.index) {
+        return fail(Status::kDuplicateSection, diag, e.tag, e.index);
+      }
+      if (e.size > 0 && f.size > 0 && e.offset < f.offset + f.size &&
+          f.offset < e.offset + e.size) {
+        return fail(Status::kSectionOverlap, diag, e.tag, e.index);
+      }
+    }
+    if (crc32(data + e.offset, e.size) != e.crc) {
+      return fail(Status::kSectionCrcMismatch, diag, e.tag, e.index);
+    }
+  }
+
+  // Locate the sections this version needs.
+  ModelView v;
+  v.major = rd16(data + hdr::kMajor);
+  v.minor = rd16(data + hdr::kMinor);
+  v.model_id = rd32(data + hdr::kTableCrc);
+  v.dims = d;
+  bool have_ensemble[kMaxClasses] = {};
+  bool have[sizeof kKnown / sizeof kKnown[0]] = {};
+  Entry ens[kMaxClasses] = {};
+  Entry found[sizeof kKnown / sizeof kKnown[0]] = {};
+  for (std::uint32_t i = 0; i < count; ++i) {
+    const Entry e = read_entry(data + table + static_cast<std::size_t>(i) * kSectionEntrySize);
+    for (std::size_t k = 0; k < sizeof kKnown / sizeof kKnown[0]; ++k) {
+      if (kKnown[k].tag != e.tag) continue;
+      if (kKnown[k].per_class) {
+        if (e.index >= d.classes) return fail(Status::kInconsistentDims, diag, e.tag, e.index);
+        have_ensemble[e.index] = true;
+        ens[e.index] = e;
+      } else {
+        if (e.index != 0) return fail(Status::kInconsistentDims, diag, e.tag, e.index);
+        have[k] = true;
+        found[k] = e;
+      }
+    }
+  }
+  for (std::size_t k = 0; k < sizeof kKnown / sizeof kKnown[0]; ++k) {
+    if (kKnown[k].required && !kKnown[k].per_class && !have[k]) {
+      return fail(Status::kMissingSection, diag, kKnown[k].tag);
+    }
+  }
+  for (std::uint32_t c = 0; c < d.classes; ++c) {
+    if (!have_ensemble[c]) return fail(Status::kMissingSection, diag, tag::kEnsemble, c);
+  }
+  auto entry = [&](std::uint32_t t) -> const Entry& {
+    std::size_t k = 0;
+    while (kKnown[k].tag != t)
+      ++k;
+    return found[k];
+  };
+  auto shape = [&](std::uint32_t t, std::uint32_t rows, std::uint32_t cols) {
+    const Entry& e = entry(t);
+    return e.rows == rows && e.cols == cols;
+  };
+
+  // Dimensions: DIMS = [C, Do, Dc, B, k, E_0 .. E_{C-1}] must agree with the header.
+  const std::uint32_t nclasses = d.classes;
+  {
+    const Entry& e = entry(tag::kDims);
+    if (e.rows != 1 || e.cols != 5 + nclasses) {
+      return fail(Status::kInconsistentDims, diag, tag::kDims);
+    }
+    const std::uint8_t* p = data + e.offset;
+    if (rd32(p) != d.classes || rd32(p + 4) != d.observed || rd32(p + 8) != d.controlled ||
+        rd32(p + 12) != d.basis || rd32(p + 16) != d.lda_rank) {
+      return fail(Status::kInconsistentDims, diag, tag::kDims);
+    }
+    std::uint64_t sum = 0;
+    for (std::uint32_t c = 0; c < nclasses; ++c) {
+      v.members_per_class[c] = rd32(p + 20 + static_cast<std::size_t>(c) * 4u);
+      if (v.members_per_class[c] == 0) return fail(Status::kInconsistentDims, diag, tag::kDims);
+      sum += v.members_per_class[c];
+    }
+    if (sum != d.members) return fail(Status::kInconsistentDims, diag, tag::kDims);
+  }
+  const std::uint32_t S = d.state();
+  const std::uint32_t k = d.lda_rank;
+  const std::uint32_t Do = d.observed;
+  for (std::uint32_t c = 0; c < nclasses; ++c) {
+    if (ens[c].rows != v.members_per_class[c] || ens[c].cols != S) {
+      return fail(Status::kInconsistentDims, diag, tag::kEnsemble, c);
+    }
+  }
+  const struct {
+    std::uint32_t t, rows, cols;
+  } shapes[] = {
+      {tag::kBasis, 1, d.basis + 1},    {tag::kPriors, nclasses, 5},
+      {tag::kMeasurementNoise, Do, Do}, {tag::kProcessNoise, 2, 2},
+      {tag::kLdaMean, 1, Do},           {tag::kLdaProjection, Do, k},
+      {tag::kLdaCoef, nclasses, k},     {tag::kLdaIntercept, 1, nclasses},
+  };
+  for (const auto& s : shapes) {
+    if (!shape(s.t, s.rows, s.cols)) return fail(Status::kInconsistentDims, diag, s.t);
+  }
+  {
+    const Entry& ne = entry(tag::kNames);
+    if (ne.rows != nclasses + d.dofs() || !valid_strings(data + ne.offset, ne.size, ne.rows)) {
+      return fail(Status::kInvalidValue, diag, tag::kNames);
+    }
+    const char* names = reinterpret_cast<const char*>(data + ne.offset);
+    std::uint32_t split = 0;  // byte offset of the first DoF name
+    for (std::uint32_t seen = 0; split < ne.size && seen < nclasses; ++split) {
+      if (names[split] == 0) ++seen;
+    }
+    v.class_names = StringsView(names, split, nclasses);
+    v.dof_names = StringsView(names + split, ne.size - split, d.dofs());
+    std::size_t mk = 0;
+    while (kKnown[mk].tag != tag::kMetadata)
+      ++mk;
+    if (have[mk]) {
+      const Entry& me = found[mk];
+      if (!valid_strings(data + me.offset, me.size, me.rows)) {
+        return fail(Status::kInvalidValue, diag, tag::kMetadata);
+      }
+      v.metadata = StringsView(reinterpret_cast<const char*>(data + me.offset), me.size, me.rows);
+    }
+  }
+
+  // What the caller was built for.
+  if (expected != nullptr) {
+    const Dims& x = expected->dims;
+    if (x.classes != d.classes || x.observed != d.observed || x.controlled != d.controlled ||
+        x.basis != d.basis || x.members != d.members || x.lda_rank != d.lda_rank) {
+      return fail(Status::kDimensionMismatch, diag, tag::kDims);
+    }
+    if (expected->members_per_class != nullptr) {
+      for (std::uint32_t c = 0; c < nclasses; ++c) {
+        if (expected->members_per_class[c] != v.members_per_class[c]) {
+          return fail(Status::kDimensionMismatch, diag, tag::kDims, c);
+        }
+      }
+    }
+  }
+
+  // Values: every float finite.
+  for (std::uint32_t i = 0; i < count; ++i) {
+    const Entry e = read_entry(data + table + static_cast<std::size_t>(i) * kSectionEntrySize);
+    if (e.type != static_cast<std::uint16_t>(ElementType::kFloat32) || find_known(e.tag) == nullptr)
+      continue;
+    for (std::uint32_t j = 0; j < e.size / 4; ++j) {
+      if (!finite(rdf(data + e.offset + static_cast<std::size_t>(j) * 4u))) {
+        return fail(Status::kNonFiniteValue, diag, e.tag, e.index);
+      }
+    }
+  }
+  auto view = [&](std::uint32_t t) {
+    const Entry& e = entry(t);
+    return ArrayView<float>(data + e.offset, e.rows, e.cols);
+  };
+  v.basis = view(tag::kBasis);
+  v.priors = view(tag::kPriors);
+  v.measurement_noise = view(tag::kMeasurementNoise);
+  v.process_noise = view(tag::kProcessNoise);
+  v.lda_mean = view(tag::kLdaMean);
+  v.lda_projection = view(tag::kLdaProjection);
+  v.lda_coef = view(tag::kLdaCoef);
+  v.lda_intercept = view(tag::kLdaIntercept);
+  for (std::uint32_t c = 0; c < nclasses; ++c) {
+    v.ensemble[c] = ArrayView<float>(data + ens[c].offset, ens[c].rows, ens[c].cols);
+  }
+
+  if (!(v.basis[d.basis] > 0.0f)) return fail(Status::kInvalidValue, diag, tag::kBasis);
+  for (std::uint32_t c = 0; c < nclasses; ++c) {
+    if (v.priors(c, 2) < 0.0f || v.priors(c, 4) < 0.0f) {
+      return fail(Status::kInvalidValue, diag, tag::kPriors, c);
+    }
+  }
+  float psum = 0.0f;
+  for (std::uint32_t c = 0; c < nclasses; ++c) {
+    if (v.priors(c, 0) < 0.0f) return fail(Status::kPriorsNotNormalised, diag, tag::kPriors);
+    psum += v.priors(c, 0);
+  }
+  if (psum < 1.0f - 1e-5f || psum > 1.0f + 1e-5f) {
+    return fail(Status::kPriorsNotNormalised, diag, tag::kPriors);
+  }
+
+  // R symmetric positive definite: Cholesky in the caller's workspace.
+  if (workspace == nullptr || workspace_floats < verify_workspace_floats(Do)) {
+    return fail(Status::kWorkspaceTooSmall, diag, tag::kMeasurementNoise);
+  }
+  const auto& R = v.measurement_noise;
+  for (std::uint32_t i = 0; i < Do; ++i) {
+    for (std::uint32_t j = 0; j < i; ++j) {
+      const float a = R(i, j), b = R(j, i);
+      const float scale = (a < 0 ? -a : a) + (b < 0 ? -b : b);
+      if ((a - b > 1e-6f * scale) || (b - a > 1e-6f * scale)) {
+        return fail(Status::kNoiseNotPositiveDefinite, diag, tag::kMeasurementNoise);
+      }
+    }
+  }
+  float* L = workspace;
+  for (std::uint32_t i = 0; i < Do; ++i) {
+    for (std::uint32_t j = 0; j <= i; ++j) {
+      float s = R(i, j);
+      for (std::uint32_t m = 0; m < j; ++m)
+        s -= L[static_cast<std::size_t>(i) * Do + m] * L[static_cast<std::size_t>(j) * Do + m];
+      if (i == j) {
+        if (!(s > 0.0f))
+          return fail(Status::kNoiseNotPositiveDefinite, diag, tag::kMeasurementNoise);
+        // sqrt by Newton iterations (fixed count) keeps <cmath> out of the verifier.
+        float r = s > 1.0f ? s : 1.0f;
+        for (int it = 0; it < 64; ++it)
+          r = 0.5f * (r + s / r);
+        L[static_cast<std::size_t>(i) * Do + i] = r;
+      } else {
+        L[static_cast<std::size_t>(i) * Do + j] = s / L[static_cast<std::size_t>(j) * Do + j];
+      }
+    }
+  }
+  // Q symmetric positive semidefinite (the phase block is rank one by construction).
+  const auto& Q = v.process_noise;
+  const float q00 = Q(0, 0), q01 = Q(0, 1), q10 = Q(1, 0), q11 = Q(1, 1);
+  const float qs = (q01 < 0 ? -q01 : q01) + (q10 < 0 ? -q10 : q10);
+  if (q00 < 0.0f || q11 < 0.0f || q01 - q10 > 1e-6f * qs || q10 - q01 > 1e-6f * qs ||
+      q00 * q11 - q01 * q10 < -1e-6f * (q00 * q11 + q01 * q10)) {
+    return fail(Status::kNoiseNotPositiveDefinite, diag, tag::kProcessNoise);
+  }
+
+  *out = v;
+  return Status::kOk;
+}
+
+}  // namespace bbip::blob
