@@ -15,3 +15,19 @@ robot:
   chains:
     - {root: base, tip: left_gripper}
     - {root: base, tip: right_gripper}
+
+basis:
+  count: 9          # Gaussian basis functions per DoF (centres linspace(0, 1.01, count))
+  width: 0.012      # their variance, in phase units
+  ridge: 1.0e-6     # small ridge on the per-demo least squares (Phi is ill-conditioned)
+
+filter:
+  phase_prior_variance: 1.0e-4
+  process_noise: 1.0e-7        # q of the phase/phase-velocity process noise, dt = one tick
+  measurement_noise_scale: 1.0 # R = scale * mean squared basis-fit residual per observed DoF
+
+training:
+  ensemble_capacity: 0         # members per class; 0 = one per training demo
+  split_seed: 1
+  validation_fraction: 0.2
+  outlier_sigma: 4.0           # drop demos leaving 4 sd of their class at the same phase

@@ -51,6 +51,58 @@ Config load_config(const std::filesystem::path& path) {
       if (!seen.insert(n).second) throw ConfigError(file + ": column '" + n + "' named twice");
     }
   }
+  // Optional settings: every key must be known, every value of the right type and range.
+  auto section = [&](const char* name, const std::set<std::string>& keys) {
+    const YAML::Node n = root[name];
+    if (!n) return YAML::Node();
+    if (!n.IsMap()) throw ConfigError(file + ": '" + name + "' must be a mapping");
+    for (const auto& kv : n) {
+      const auto key = kv.first.as<std::string>();
+      if (!keys.count(key)) {
+        throw ConfigError(file + ": unknown key '" + std::string(name) + "." + key + "'");
+      }
+    }
+    return n;
+  };
+  auto number = [&](const YAML::Node& n, const char* sec_name, const char* key, double& into,
+                    double lo, double hi) {
+    if (!n || !n[key]) return;
+    try {
+      into = n[key].as<double>();
+    } catch (const YAML::Exception&) {
+      throw ConfigError(file + ": '" + sec_name + "." + key + "' must be a number");
+    }
+    if (!(into >= lo && into <= hi)) {
+      throw ConfigError(file + ": '" + sec_name + "." + key + "' out of range [" +
+                        std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    }
+  };
+  TrainSettings& ts = cfg.train;
+  double tmp = 0;
+  const YAML::Node basis = section("basis", {"count", "width", "ridge"});
+  tmp = ts.basis_count;
+  number(basis, "basis", "count", tmp, 1, 64);
+  ts.basis_count = static_cast<int>(tmp);
+  if (tmp != static_cast<double>(ts.basis_count))
+    throw ConfigError(file + ": 'basis.count' must be an integer");
+  number(basis, "basis", "width", ts.basis_width, 1e-6, 10.0);
+  number(basis, "basis", "ridge", ts.ridge, 0.0, 1e3);
+  const YAML::Node filter =
+      section("filter", {"phase_prior_variance", "process_noise", "measurement_noise_scale"});
+  number(filter, "filter", "phase_prior_variance", ts.phase_prior_variance, 0.0, 1.0);
+  number(filter, "filter", "process_noise", ts.process_noise, 0.0, 1.0);
+  number(filter, "filter", "measurement_noise_scale", ts.measurement_noise_scale, 1e-6, 1e6);
+  const YAML::Node training = section(
+      "training", {"ensemble_capacity", "split_seed", "validation_fraction", "outlier_sigma"});
+  tmp = ts.ensemble_capacity;
+  number(training, "training", "ensemble_capacity", tmp, 0, 100000);
+  ts.ensemble_capacity = static_cast<int>(tmp);
+  tmp = static_cast<double>(ts.split_seed);
+  number(training, "training", "split_seed", tmp, 0, 9007199254740992.0);
+  ts.split_seed = static_cast<std::uint64_t>(tmp);
+  number(training, "training", "validation_fraction", ts.validation_fraction, 0.0, 0.9);
+  number(training, "training", "outlier_sigma", ts.outlier_sigma, 0.0, 1e3);
+
   if (const YAML::Node robot = root["robot"]) {
     if (!robot.IsMap() || !robot["urdf"] || !robot["chains"] || !robot["chains"].IsSequence()) {
       throw ConfigError(file + ": 'robot' needs 'urdf' and a list of 'chains'");

@@ -2,6 +2,7 @@
 // Later sections (basis, filter, training) are read by the trainer.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -21,10 +22,25 @@ struct RobotConfig {
   std::vector<std::pair<std::string, std::string>> chains;  // (root, tip)
 };
 
+// Trainer and filter settings (sections `basis`, `filter`, `training`; all optional).
+struct TrainSettings {
+  int basis_count = 9;                   // Gaussian basis functions per DoF
+  double basis_width = 0.012;            // variance s of exp(-(x - c)^2 / (2 s)), phase units
+  double ridge = 1e-6;                   // added to Phi^T Phi in the per-demo least squares
+  double phase_prior_variance = 1e-4;    // phase at the start of an interaction ~ N(0, this)
+  double process_noise = 1e-7;           // q of Q = q [[1/4, 1/2], [1/2, 1]] (dt = one tick)
+  double measurement_noise_scale = 1.0;  // R = scale * mean squared basis-fit residual
+  int ensemble_capacity = 0;             // max members per class; 0 = one per training demo
+  std::uint64_t split_seed = 1;
+  double validation_fraction = 0.2;
+  double outlier_sigma = 4.0;  // paper: 4 standard deviations; 0 disables
+};
+
 struct Config {
   std::filesystem::path path;
   ColumnSpec columns;
   RobotConfig robot;
+  TrainSettings train;
 };
 
 // Throws ConfigError ("<file>: <what>") on unreadable YAML, unknown top-level keys, missing or
