@@ -8,13 +8,15 @@ add_library(bbip_host STATIC
   src/config.cpp
   src/dataset.cpp
   src/geometry.cpp
+  src/model.cpp
   src/synth.cpp
+  src/train.cpp
   src/urdf_model.cpp)
 target_include_directories(bbip_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(bbip_host SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_compile_definitions(bbip_host PRIVATE BBIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(bbip_host
-  PUBLIC bbip_firmware Eigen3::Eigen
+  PUBLIC bbip_firmware bbip_blob_writer Eigen3::Eigen
   PRIVATE bbip_warnings yaml-cpp urdfdom::urdfdom_model)
 
 add_executable(bbip src/main.cpp)

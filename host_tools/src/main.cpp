@@ -1,16 +1,22 @@
 // bbip: the host command. Subcommands:
 //   synth   write the simulated hug dataset
 //   data    read a dataset through the reader (validates every file) and print its summary
+//   train   learn a B-BIP model (or plain BIP with --single-class) and write the blob
+//   inspect print a blob's header, dimensions and sections, and verify it
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <map>
 
+#include "bbip/blob/verify.hpp"
 #include "bbip/host/config.hpp"
 #include "bbip/host/dataset.hpp"
+#include "bbip/host/model.hpp"
 #include "bbip/host/synth.hpp"
+#include "bbip/host/train.hpp"
 #include "bbip/host/urdf_model.hpp"
 
 namespace {
@@ -82,6 +88,123 @@ int run_data(const std::string& dir, const std::string& config_path) {
   return 0;
 }
 
+int run_train(const std::string& data_dir, const std::string& config_path, const std::string& out,
+              bool single_class) {
+  const Config cfg =
+      load_config(config_path.empty() ? default_config_path() : std::filesystem::path(config_path));
+  std::printf("bbip train: reading %s (config %s)\n", data_dir.c_str(), cfg.path.c_str());
+  const Dataset ds = read_dataset(data_dir, cfg.columns, false);
+  TrainOptions opt;
+  opt.single_class = single_class;
+  TrainReport rep;
+  const TrainedModel model = train(ds, cfg, opt, &rep);
+  const auto bytes = model.to_blob();
+  const auto view = verify_or_throw(bytes, "trained model");
+  write_file_bytes(out, bytes);
+  const auto manifest = split_manifest_path(out);
+  write_split_manifest(manifest, data_dir, cfg, opt, rep, view.model_id);
+  std::size_t dropped = 0, ntrain = 0, nval = 0;
+  std::printf("  %zu demos read in %zu classes\n", rep.demos_read, ds.classes.size());
+  for (const auto& [cls, s] : rep.split) {
+    std::printf("  %-24s train %4zu  validation %4zu  dropped as outliers %3zu\n", cls.c_str(),
+                s.train.size(), s.validation.size(), s.dropped.size());
+    dropped += s.dropped.size();
+    ntrain += s.train.size();
+    nval += s.validation.size();
+  }
+  std::printf("  total: train %zu, validation %zu, dropped %zu (%.1f sigma rule)\n", ntrain, nval,
+              dropped, cfg.train.outlier_sigma);
+  std::printf("  basis fit RMS residual per DoF:");
+  for (Eigen::Index d = 0; d < rep.fit_rms.size(); ++d) {
+    std::printf("%s %s %.2g", d % 6 == 0 ? "\n   " : "",
+                rep.dof_names[static_cast<std::size_t>(d)].c_str(), rep.fit_rms(d));
+  }
+  std::printf("\n  model %08x: %u classes, %u members, state %u, LDA rank %u, blob %zu bytes\n",
+              view.model_id, view.dims.classes, view.dims.members, view.dims.state(),
+              view.dims.lda_rank, bytes.size());
+  std::printf("  wrote %s and %s in %.2f s\n", out.c_str(), manifest.c_str(), rep.seconds);
+  return 0;
+}
+
+std::string fourcc_str(std::uint32_t t) {
+  std::string s(4, ' ');
+  for (int i = 0; i < 4; ++i) {
+    const char c = static_cast<char>((t >> (8 * i)) & 0xFFu);
+    s[static_cast<std::size_t>(i)] = (c >= 32 && c < 127) ? c : '?';
+  }
+  return s;
+}
+
+int run_inspect(const std::string& path) {
+  namespace b = bbip::blob;
+  const auto bytes = read_file_bytes(path);
+  auto u16 = [&](std::size_t at) {
+    std::uint16_t v = 0;
+    if (at + 2 <= bytes.size()) std::memcpy(&v, bytes.data() + at, 2);
+    return v;
+  };
+  auto u32 = [&](std::size_t at) {
+    std::uint32_t v = 0;
+    if (at + 4 <= bytes.size()) std::memcpy(&v, bytes.data() + at, 4);
+    return v;
+  };
+  std::printf("%s: %zu bytes\n", path.c_str(), bytes.size());
+  b::Dims dims;
+  b::Status st = b::peek_dims(bytes.data(), bytes.size(), &dims);
+  if (st == b::Status::kOk) {
+    std::printf("  format %u.%u, total size %u, scalar type %u\n", u16(b::hdr::kMajor),
+                u16(b::hdr::kMinor), u32(b::hdr::kTotalSize), u32(b::hdr::kScalarType));
+    std::printf(
+        "  classes %u, observed %u, controlled %u, basis %u, members %u, LDA rank %u, "
+        "state %u\n",
+        dims.classes, dims.observed, dims.controlled, dims.basis, dims.members, dims.lda_rank,
+        dims.state());
+    const std::uint32_t n = u32(b::hdr::kSectionCount), table = u32(b::hdr::kTableOffset);
+    if (n <= b::kMaxSections &&
+        static_cast<std::uint64_t>(table) + n * b::kSectionEntrySize <= bytes.size()) {
+      std::printf("  %-4s %5s %4s %4s %8s %8s %10s %8s\n", "tag", "index", "type", "flag", "offset",
+                  "size", "shape", "crc");
+      for (std::uint32_t i = 0; i < n; ++i) {
+        const std::size_t e = table + i * b::kSectionEntrySize;
+        char shape[32];
+        std::snprintf(shape, sizeof shape, "%ux%u", u32(e + b::sec::kRows), u32(e + b::sec::kCols));
+        std::printf("  %-4s %5u %4u %4u %8u %8u %10s %08x\n", fourcc_str(u32(e)).c_str(),
+                    u32(e + b::sec::kIndex), u16(e + b::sec::kType), u16(e + b::sec::kFlags),
+                    u32(e + b::sec::kOffset), u32(e + b::sec::kSize), shape, u32(e + b::sec::kCrc));
+      }
+    }
+  }
+  std::vector<float> ws(st == b::Status::kOk ? b::verify_workspace_floats(dims.observed) : 0);
+  b::ModelView view;
+  b::Diagnostic diag;
+  if (st == b::Status::kOk) {
+    st = b::verify(bytes.data(), bytes.size(), nullptr, ws.data(), ws.size(), &view, &diag);
+  }
+  if (st != b::Status::kOk) {
+    std::printf("  verification FAILED: %s: %s", b::status_name(st), b::status_message(st));
+    if (diag.tag != 0)
+      std::printf(" (section %s, index %u)", fourcc_str(diag.tag).c_str(), diag.index);
+    std::printf("\n");
+    return 1;
+  }
+  std::printf("  classes:");
+  for (std::uint32_t c = 0; c < view.dims.classes; ++c) {
+    std::printf(" %s (%u members, prior %.3f)", view.class_names.at(c), view.members_per_class[c],
+                static_cast<double>(view.priors(c, 0)));
+  }
+  std::printf("\n  observed:");
+  for (std::uint32_t i = 0; i < view.dims.observed; ++i)
+    std::printf(" %s", view.dof_names.at(i));
+  std::printf("\n  controlled:");
+  for (std::uint32_t i = view.dims.observed; i < view.dims.dofs(); ++i)
+    std::printf(" %s", view.dof_names.at(i));
+  std::printf("\n");
+  for (std::uint32_t i = 0; i < view.metadata.count(); ++i)
+    std::printf("  %s\n", view.metadata.at(i));
+  std::printf("  verification: ok, model id %08x\n", view.model_id);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -113,10 +236,24 @@ int main(int argc, char** argv) {
   d->add_option("--data", data_dir, "dataset directory")->required();
   d->add_option("--config", data_config, "model config (default: hug_default)");
 
+  std::string train_data, train_config, train_out;
+  bool single_class = false;
+  auto* t = app.add_subcommand("train", "learn a model from a dataset and write the blob");
+  t->add_option("--data", train_data, "dataset directory")->required();
+  t->add_option("--config", train_config, "model config (default: hug_default)");
+  t->add_option("--out", train_out, "output blob (the split manifest goes beside it)")->required();
+  t->add_flag("--single-class", single_class, "merge all classes: the plain BIP baseline");
+
+  std::string inspect_path;
+  auto* in = app.add_subcommand("inspect", "print and verify a model blob (exit 1 if bad)");
+  in->add_option("blob", inspect_path, "model blob")->required();
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*s) return run_synth(synth, synth_config);
     if (*d) return run_data(data_dir, data_config);
+    if (*t) return run_train(train_data, train_config, train_out, single_class);
+    if (*in) return run_inspect(inspect_path);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bbip: error: %s\n", e.what());
     return 1;

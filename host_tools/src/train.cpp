@@ -1,0 +1,471 @@
+#include "bbip/host/train.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <random>
+#include <set>
+#include <stdexcept>
+
+namespace bbip::host {
+namespace {
+
+// Fisher-Yates with our own index draw (std::shuffle and the std distributions are not
+// specified bit for bit across standard libraries; the split must be).
+template <typename T>
+void seeded_shuffle(std::vector<T>& v, std::uint64_t seed) {
+  std::mt19937_64 eng(seed);
+  for (std::size_t i = v.size(); i > 1; --i) {
+    const std::size_t j = static_cast<std::size_t>(eng() % i);
+    std::swap(v[i - 1], v[j]);
+  }
+}
+
+std::uint64_t class_seed(std::uint64_t seed, const std::string& name, std::uint64_t salt) {
+  std::uint64_t h = 1469598103934665603ull ^ seed;
+  for (unsigned char ch : name)
+    h = (h ^ ch) * 1099511628211ull;
+  return h ^ (salt * 0x9E3779B97F4A7C15ull);
+}
+
+Eigen::MatrixXd resample(const Demo& d, int points) {
+  const Eigen::Index n = static_cast<Eigen::Index>(d.frames());
+  const Eigen::Index D = d.observed.cols() + d.controlled.cols();
+  Eigen::MatrixXd all(n, D);
+  all << d.observed, d.controlled;
+  Eigen::MatrixXd out(points, D);
+  for (int i = 0; i < points; ++i) {
+    const double x = static_cast<double>(i) / (points - 1) * static_cast<double>(n - 1);
+    const auto i0 = static_cast<Eigen::Index>(std::floor(x));
+    const Eigen::Index i1 = std::min(i0 + 1, n - 1);
+    const double f = x - static_cast<double>(i0);
+    out.row(i) = (1.0 - f) * all.row(i0) + f * all.row(i1);
+  }
+  return out;
+}
+
+// Regularised incomplete beta I_x(a, b) (continued fraction, Lentz; bounded iterations).
+double beta_cf(double a, double b, double x) {
+  constexpr double kTiny = 1e-300;
+  const double qab = a + b, qap = a + 1.0, qam = a - 1.0;
+  double c = 1.0, d = 1.0 - qab * x / qap;
+  if (std::abs(d) < kTiny) d = kTiny;
+  d = 1.0 / d;
+  double h = d;
+  for (int m = 1; m <= 300; ++m) {
+    const double m2 = 2.0 * m;
+    double aa = m * (b - m) * x / ((qam + m2) * (a + m2));
+    d = 1.0 + aa * d;
+    if (std::abs(d) < kTiny) d = kTiny;
+    c = 1.0 + aa / c;
+    if (std::abs(c) < kTiny) c = kTiny;
+    d = 1.0 / d;
+    h *= d * c;
+    aa = -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2));
+    d = 1.0 + aa * d;
+    if (std::abs(d) < kTiny) d = kTiny;
+    c = 1.0 + aa / c;
+    if (std::abs(c) < kTiny) c = kTiny;
+    d = 1.0 / d;
+    const double del = d * c;
+    h *= del;
+    if (std::abs(del - 1.0) < 1e-15) break;
+  }
+  return h;
+}
+
+double incomplete_beta(double a, double b, double x) {
+  if (x <= 0.0) return 0.0;
+  if (x >= 1.0) return 1.0;
+  const double bt = std::exp(std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) +
+                             a * std::log(x) + b * std::log(1.0 - x));
+  if (x < (a + 1.0) / (a + b + 2.0)) return bt * beta_cf(a, b, x) / a;
+  return 1.0 - bt * beta_cf(b, a, 1.0 - x) / b;
+}
+
+// P(|T| > x) for Student's t with nu degrees of freedom.
+double t_two_sided_tail(double x, double nu) {
+  return incomplete_beta(nu / 2.0, 0.5, nu / (nu + x * x));
+}
+
+std::string relative_to(const std::filesystem::path& p, const std::filesystem::path& root) {
+  return std::filesystem::relative(p, root).generic_string();
+}
+
+}  // namespace
+
+Eigen::VectorXd default_basis_centres(int count) {
+  if (count == 1) return Eigen::VectorXd::Constant(1, 0.0);
+  return Eigen::VectorXd::LinSpaced(count, 0.0, 1.01);
+}
+
+Eigen::MatrixXd basis_matrix(const Eigen::VectorXd& phases, const Eigen::VectorXd& centres,
+                             double width) {
+  Eigen::MatrixXd phi(phases.size(), centres.size());
+  for (Eigen::Index i = 0; i < phases.size(); ++i) {
+    for (Eigen::Index b = 0; b < centres.size(); ++b) {
+      const double d = phases(i) - centres(b);
+      phi(i, b) = std::exp(-d * d / (2.0 * width));
+    }
+  }
+  return phi;
+}
+
+Eigen::MatrixXd fit_weights(const Eigen::MatrixXd& values, const Eigen::VectorXd& centres,
+                            double width, double ridge, Eigen::VectorXd* residual_ms) {
+  const Eigen::Index T = values.rows();
+  Eigen::VectorXd phases = Eigen::VectorXd::Zero(T);
+  if (T > 1) phases = Eigen::VectorXd::LinSpaced(T, 0.0, 1.0);
+  const Eigen::MatrixXd phi = basis_matrix(phases, centres, width);
+  Eigen::MatrixXd A = phi.transpose() * phi;
+  A.diagonal().array() += ridge;
+  const Eigen::MatrixXd W = A.ldlt().solve(phi.transpose() * values);
+  if (residual_ms) {
+    *residual_ms = (phi * W - values).array().square().colwise().mean().transpose();
+  }
+  return W;
+}
+
+LdaModel fit_lda(const Eigen::MatrixXd& X, const std::vector<int>& labels,
+                 const Eigen::VectorXd& priors) {
+  const Eigen::Index n = X.rows();
+  const Eigen::Index D = X.cols();
+  const Eigen::Index C = priors.size();
+  constexpr double kTol = 1e-4;  // scikit-learn's default
+  LdaModel lda;
+  Eigen::MatrixXd means = Eigen::MatrixXd::Zero(C, D);
+  Eigen::VectorXd counts = Eigen::VectorXd::Zero(C);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    means.row(labels[static_cast<std::size_t>(i)]) += X.row(i);
+    counts(labels[static_cast<std::size_t>(i)]) += 1.0;
+  }
+  for (Eigen::Index c = 0; c < C; ++c) {
+    if (counts(c) == 0) throw std::invalid_argument("LDA: a class has no frames");
+    means.row(c) /= counts(c);
+  }
+  lda.mean = (priors.transpose() * means).transpose();
+  if (C < 2) {
+    lda.projection = Eigen::MatrixXd::Zero(D, 0);
+    lda.coef = Eigen::MatrixXd::Zero(C, 0);
+    lda.intercept = priors.array().log();
+    return lda;
+  }
+  // 1) Within-class scaling.
+  Eigen::MatrixXd Xc(n, D);
+  for (Eigen::Index i = 0; i < n; ++i)
+    Xc.row(i) = X.row(i) - means.row(labels[static_cast<std::size_t>(i)]);
+  Eigen::VectorXd std_dev =
+      ((Xc.rowwise() - Xc.colwise().mean()).array().square().colwise().mean()).sqrt().transpose();
+  for (Eigen::Index d = 0; d < D; ++d) {
+    if (std_dev(d) == 0.0) std_dev(d) = 1.0;
+  }
+  const double fac = 1.0 / static_cast<double>(n - C);
+  Eigen::MatrixXd Xs =
+      std::sqrt(fac) * (Xc.array().rowwise() / std_dev.transpose().array()).matrix();
+  // SVD of the tall N x D matrix Xs through the eigendecomposition of its D x D Gram matrix
+  // (D is the observed DoF count, small): singular values sqrt(lambda), right vectors V.
+  // Sorted descending as an SVD would give them.
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Xs.transpose() * Xs);
+  const Eigen::Index nd = eig.eigenvalues().size();
+  Eigen::VectorXd S1(nd);
+  Eigen::MatrixXd V1(D, nd);
+  for (Eigen::Index i = 0; i < nd; ++i) {
+    S1(i) = std::sqrt(std::max(0.0, eig.eigenvalues()(nd - 1 - i)));
+    V1.col(i) = eig.eigenvectors().col(nd - 1 - i);
+  }
+  Eigen::Index rank = 0;
+  while (rank < S1.size() && S1(rank) > kTol) ++rank;
+  if (rank == 0) throw std::invalid_argument("LDA: observed DoFs have no within-class variance");
+  // scalings = (Vt[:rank] / std).T / S[:rank]  (D x rank)
+  Eigen::MatrixXd scalings = V1.leftCols(rank);
+  for (Eigen::Index d = 0; d < D; ++d) scalings.row(d) /= std_dev(d);
+  for (Eigen::Index r = 0; r < rank; ++r) scalings.col(r) /= S1(r);
+  // 2) Between-class scaling.
+  const double fac2 = 1.0 / static_cast<double>(C - 1);
+  Eigen::MatrixXd Mb(C, D);
+  for (Eigen::Index c = 0; c < C; ++c) {
+    Mb.row(c) = std::sqrt(static_cast<double>(n) * priors(c) * fac2) *
+                (means.row(c) - lda.mean.transpose());
+  }
+  const Eigen::MatrixXd Xb = Mb * scalings;
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd2(Xb, Eigen::ComputeThinV);  // C x rank: small
+  const Eigen::VectorXd S2 = svd2.singularValues();
+  Eigen::Index rank2 = 0;
+  while (rank2 < S2.size() && S2(rank2) > kTol * S2(0))
+    ++rank2;
+  lda.projection = scalings * svd2.matrixV().leftCols(rank2);            // D x k
+  lda.coef = (means.rowwise() - lda.mean.transpose()) * lda.projection;  // C x k
+  lda.intercept = -0.5 * lda.coef.rowwise().squaredNorm() + priors.array().log().matrix();
+  return lda;
+}
+
+double outlier_threshold(double sigma, std::size_t n) {
+  // A new demo compared with the mean and sd of k = n - 1 others: (x - mean) / (sd sqrt(1 + 1/k))
+  // is Student-t with k - 1 degrees of freedom. Keep the Gaussian rule's false-alarm rate.
+  const double p = std::erfc(sigma / std::sqrt(2.0));
+  const double k = static_cast<double>(n - 1);
+  const double nu = k - 1.0;
+  double lo = 0.0, hi = 1e7;
+  for (int it = 0; it < 200; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    if (t_two_sided_tail(mid, nu) > p) {
+      lo = mid;
+    } else {
+      hi = mid;
+    }
+  }
+  return 0.5 * (lo + hi) * std::sqrt(1.0 + 1.0 / k);
+}
+
+std::vector<std::size_t> find_outliers(const std::vector<const Demo*>& demos, double sigma) {
+  std::vector<std::size_t> out;
+  const std::size_t n = demos.size();
+  if (sigma <= 0.0 || n < 3) return out;
+  const double threshold = outlier_threshold(sigma, n);
+  constexpr int kPoints = 100;
+  std::vector<Eigen::MatrixXd> r;
+  r.reserve(n);
+  for (const auto* d : demos)
+    r.push_back(resample(*d, kPoints));
+  Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(r[0].rows(), r[0].cols());
+  Eigen::MatrixXd sq = sum;
+  for (const auto& m : r) {
+    sum += m;
+    sq += m.cwiseProduct(m);
+  }
+  const double k = static_cast<double>(n - 1);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::MatrixXd mean = (sum - r[i]) / k;
+    const Eigen::MatrixXd var =
+        ((sq - r[i].cwiseProduct(r[i])) / k - mean.cwiseProduct(mean)).cwiseMax(0.0) *
+        (k / (k - 1.0));
+    const Eigen::MatrixXd z =
+        (r[i] - mean).cwiseAbs().cwiseQuotient(var.cwiseSqrt().cwiseMax(1e-9));
+    if (z.maxCoeff() > threshold) out.push_back(i);
+  }
+  return out;
+}
+
+TrainedModel train(const Dataset& data, const Config& config, const TrainOptions& options,
+                   TrainReport* report) {
+  const auto start = std::chrono::steady_clock::now();
+  const TrainSettings& ts = config.train;
+  TrainReport rep;
+  rep.demos_read = data.demos.size();
+  const Eigen::Index Do = static_cast<Eigen::Index>(config.columns.observed.size());
+  const Eigen::Index Dc = static_cast<Eigen::Index>(config.columns.controlled.size());
+  const Eigen::Index D = Do + Dc;
+  const int B = ts.basis_count;
+
+  // 1) Outliers per class, 2) seeded split per class.
+  std::map<std::string, std::vector<const Demo*>> train_by_class;
+  for (const auto& cls : data.classes) {
+    const auto demos = data.demos_of(cls);
+    const auto outliers = find_outliers(demos, ts.outlier_sigma);
+    const std::set<std::size_t> bad(outliers.begin(), outliers.end());
+    ClassSplit split;
+    std::vector<const Demo*> kept;
+    for (std::size_t i = 0; i < demos.size(); ++i) {
+      if (bad.count(i)) {
+        split.dropped.push_back(relative_to(demos[i]->path, data.root));
+      } else {
+        kept.push_back(demos[i]);
+      }
+    }
+    if (kept.empty()) throw std::runtime_error("train: class '" + cls + "' has no demos left");
+    seeded_shuffle(kept, class_seed(ts.split_seed, cls, 1));
+    const auto n_val = static_cast<std::size_t>(
+        std::floor(ts.validation_fraction * static_cast<double>(kept.size())));
+    std::vector<const Demo*> tr(kept.begin(), kept.end() - static_cast<std::ptrdiff_t>(n_val));
+    std::vector<const Demo*> va(kept.end() - static_cast<std::ptrdiff_t>(n_val), kept.end());
+    auto by_path = [](const Demo* a, const Demo* b) { return a->path < b->path; };
+    std::sort(tr.begin(), tr.end(), by_path);
+    std::sort(va.begin(), va.end(), by_path);
+    for (const auto* d : tr)
+      split.train.push_back(relative_to(d->path, data.root));
+    for (const auto* d : va)
+      split.validation.push_back(relative_to(d->path, data.root));
+    rep.split[cls] = split;
+    train_by_class[cls] = tr;
+  }
+
+  TrainedModel m;
+  m.observed_names = config.columns.observed;
+  m.controlled_names = config.columns.controlled;
+  m.basis = B;
+  m.basis_centres = default_basis_centres(B);
+  m.basis_width = ts.basis_width;
+  if (options.single_class) {
+    m.class_names = {"all"};
+  } else {
+    m.class_names = data.classes;
+  }
+  const auto C = static_cast<Eigen::Index>(m.class_names.size());
+
+  // 3) Basis fit per training demo (double), residuals for R.
+  Eigen::VectorXd res_sum = Eigen::VectorXd::Zero(D);
+  std::size_t n_fit = 0;
+  std::vector<std::vector<const Demo*>> members(static_cast<std::size_t>(C));
+  std::vector<std::vector<Eigen::VectorXd>> weights(static_cast<std::size_t>(C));
+  for (std::size_t c = 0; c < data.classes.size(); ++c) {
+    const std::size_t target = options.single_class ? 0 : c;
+    for (const auto* d : train_by_class[data.classes[c]]) {
+      Eigen::MatrixXd all(d->observed.rows(), D);
+      all << d->observed, d->controlled;
+      Eigen::VectorXd rms;
+      const Eigen::MatrixXd W = fit_weights(all, m.basis_centres, m.basis_width, ts.ridge, &rms);
+      res_sum += rms;
+      ++n_fit;
+      // DoF-major layout: [w_dof0 (B), w_dof1 (B), ...].
+      weights[target].push_back(Eigen::Map<const Eigen::VectorXd>(W.data(), W.size()));
+      members[target].push_back(d);
+    }
+  }
+  const Eigen::VectorXd res_ms = res_sum / static_cast<double>(n_fit);
+  rep.fit_rms = res_ms.cwiseSqrt();
+  rep.dof_names = m.observed_names;
+  rep.dof_names.insert(rep.dof_names.end(), m.controlled_names.begin(), m.controlled_names.end());
+
+  // 4) Priors, ensembles.
+  m.class_priors.resize(C);
+  m.phase_priors.resize(C, 4);
+  double total_demos = 0;
+  for (const auto& v : members)
+    total_demos += static_cast<double>(v.size());
+  std::mt19937_64 phase_rng(class_seed(ts.split_seed, "phase", 2));
+  const int S = static_cast<int>(2 + D * B);
+  for (Eigen::Index c = 0; c < C; ++c) {
+    auto& list = members[static_cast<std::size_t>(c)];
+    auto& w = weights[static_cast<std::size_t>(c)];
+    m.class_priors(c) = static_cast<double>(list.size()) / total_demos;
+    Eigen::VectorXd vel(static_cast<Eigen::Index>(list.size()));
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      vel(static_cast<Eigen::Index>(i)) = 1.0 / static_cast<double>(list[i]->frames() - 1);
+    }
+    const double vmean = vel.mean();
+    const double vvar = list.size() > 1 ? (vel.array() - vmean).square().sum() /
+                                              static_cast<double>(list.size() - 1)
+                                        : 0.0;
+    m.phase_priors.row(c) << 0.0, ts.phase_prior_variance, vmean, vvar;
+    // Members: one per training demo; a deterministic subsample when over capacity.
+    std::vector<std::size_t> idx(list.size());
+    for (std::size_t i = 0; i < idx.size(); ++i)
+      idx[i] = i;
+    if (ts.ensemble_capacity > 0 && idx.size() > static_cast<std::size_t>(ts.ensemble_capacity)) {
+      seeded_shuffle(idx, class_seed(ts.split_seed, m.class_names[static_cast<std::size_t>(c)], 3));
+      idx.resize(static_cast<std::size_t>(ts.ensemble_capacity));
+      std::sort(idx.begin(), idx.end());
+    }
+    Eigen::MatrixXd ens(static_cast<Eigen::Index>(idx.size()), S);
+    for (std::size_t r = 0; r < idx.size(); ++r) {
+      // Phase ~ N(0, prior variance) by Box-Muller on our own uniform draws.
+      const double u1 = 1.0 - static_cast<double>(phase_rng() >> 11) * 0x1.0p-53;
+      const double u2 = static_cast<double>(phase_rng() >> 11) * 0x1.0p-53;
+      const double z = std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
+      const auto row = static_cast<Eigen::Index>(r);
+      ens(row, 0) = z * std::sqrt(ts.phase_prior_variance);
+      ens(row, 1) = vel(static_cast<Eigen::Index>(idx[r]));
+      ens.row(row).tail(S - 2) = w[idx[r]].transpose();
+    }
+    m.ensembles.push_back(ens);
+  }
+
+  // 5) Noise.
+  m.measurement_noise = (ts.measurement_noise_scale * res_ms.head(Do)).asDiagonal();
+  m.process_noise << 0.25, 0.5, 0.5, 1.0;
+  m.process_noise *= ts.process_noise;
+
+  // 6) LDA on every observed training frame; priors from demo counts (paper).
+  if (C >= 2) {
+    Eigen::Index frames = 0;
+    for (const auto& list : members) {
+      for (const auto* d : list)
+        frames += static_cast<Eigen::Index>(d->frames());
+    }
+    Eigen::MatrixXd X(frames, Do);
+    std::vector<int> labels;
+    labels.reserve(static_cast<std::size_t>(frames));
+    Eigen::Index row = 0;
+    for (Eigen::Index c = 0; c < C; ++c) {
+      for (const auto* d : members[static_cast<std::size_t>(c)]) {
+        X.middleRows(row, d->observed.rows()) = d->observed;
+        row += d->observed.rows();
+        labels.insert(labels.end(), d->frames(), static_cast<int>(c));
+      }
+    }
+    m.lda = fit_lda(X, labels, m.class_priors);
+  } else {
+    // One class (plain BIP): rank 0, the posterior is 1 for every observation.
+    m.lda.mean = Eigen::VectorXd::Zero(Do);
+    m.lda.projection = Eigen::MatrixXd::Zero(Do, 0);
+    m.lda.coef = Eigen::MatrixXd::Zero(1, 0);
+    m.lda.intercept = Eigen::VectorXd::Zero(1);
+  }
+  m.metadata = {"trainer=bbip " + std::string("0.1.0"), "dataset=" + data.root.filename().string(),
+                "config=" + config.path.filename().string(),
+                "split_seed=" + std::to_string(ts.split_seed),
+                std::string("single_class=") + (options.single_class ? "1" : "0")};
+  rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (report) *report = std::move(rep);
+  return m;
+}
+
+std::filesystem::path split_manifest_path(const std::filesystem::path& blob) {
+  std::filesystem::path p = blob;
+  p.replace_extension(".split.yaml");
+  return p;
+}
+
+void write_split_manifest(const std::filesystem::path& path, const std::filesystem::path& data,
+                          const Config& config, const TrainOptions& options,
+                          const TrainReport& report, std::uint32_t model_id) {
+  YAML::Emitter e;
+  char id[16];
+  std::snprintf(id, sizeof id, "%08x", model_id);
+  e << YAML::BeginMap;
+  e << YAML::Key << "model_id" << YAML::Value << id;
+  e << YAML::Key << "dataset" << YAML::Value
+    << std::filesystem::absolute(data).lexically_normal().string();
+  e << YAML::Key << "config" << YAML::Value
+    << std::filesystem::absolute(config.path).lexically_normal().string();
+  e << YAML::Key << "split_seed" << YAML::Value << config.train.split_seed;
+  e << YAML::Key << "single_class" << YAML::Value << options.single_class;
+  e << YAML::Key << "classes" << YAML::Value << YAML::BeginMap;
+  for (const auto& [cls, s] : report.split) {
+    e << YAML::Key << cls << YAML::Value << YAML::BeginMap;
+    e << YAML::Key << "train" << YAML::Value << YAML::Flow << s.train;
+    e << YAML::Key << "validation" << YAML::Value << YAML::Flow << s.validation;
+    e << YAML::Key << "dropped" << YAML::Value << YAML::Flow << s.dropped;
+    e << YAML::EndMap;
+  }
+  e << YAML::EndMap << YAML::EndMap;
+  std::ofstream out(path, std::ios::trunc);
+  out << "# bbip train split: validation demos are never trained on (bbip eval reuses this).\n";
+  out << e.c_str() << "\n";
+  if (!out) throw std::runtime_error(path.string() + ": cannot write split manifest");
+}
+
+std::map<std::string, ClassSplit> read_split_manifest(const std::filesystem::path& path) {
+  std::map<std::string, ClassSplit> out;
+  try {
+    const YAML::Node root = YAML::LoadFile(path.string());
+    for (const auto& kv : root["classes"]) {
+      ClassSplit s;
+      s.train = kv.second["train"].as<std::vector<std::string>>();
+      s.validation = kv.second["validation"].as<std::vector<std::string>>();
+      s.dropped = kv.second["dropped"].as<std::vector<std::string>>();
+      out[kv.first.as<std::string>()] = s;
+    }
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(path.string() + ": bad split manifest: " + e.what());
+  }
+  return out;
+}
+
+}  // namespace bbip::host
