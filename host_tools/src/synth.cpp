@@ -349,12 +349,14 @@ GeneratedDemo HugSimulator::generate(std::uint64_t seed, const std::string& stre
     out.truth.min_arm_clearance_m = min_clear;
     out.truth.max_speed_ratio = max_ratio;
     if (glitch) {
-      // A glitching marker: one coordinate jumps 0.3-0.6 m for 4-12 frames (a swapped or
-      // reflected marker), the kind of outlier the trainer's 4-sigma rule removes.
+      // A glitching marker: one coordinate jumps 0.5-1.0 m for 4-12 frames (a marker swapped
+      // with another or a reflection picked up), the kind of outlier the trainer's 4-sigma rule
+      // removes. (A smaller jump can lie inside 4 sd of the between-person spread, e.g. head
+      // height, and is then no outlier by the paper's definition.)
       const int col = r.integer(0, 8);
       const int len = r.integer(4, 12);
       const int start = r.integer(frames / 5, (4 * frames) / 5 - len);
-      const double off = (r.uniform() < 0.5 ? -1.0 : 1.0) * r.uniform(0.3, 0.6);
+      const double off = (r.uniform() < 0.5 ? -1.0 : 1.0) * r.uniform(0.5, 1.0);
       for (int i = start; i < start + len; ++i)
         out.table(i, 1 + col) += off;
       char buf[96];

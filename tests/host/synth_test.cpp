@@ -270,8 +270,8 @@ TEST(Synth, GlitchesAreInjectedAndRecorded) {
   EXPECT_TRUE(clean.truth.glitch.empty());
   ASSERT_FALSE(dirty.truth.glitch.empty());
   const double jump = (dirty.table - clean.table).cwiseAbs().maxCoeff();
-  EXPECT_GE(jump, 0.3);
-  EXPECT_LE(jump, 0.6 + 1e-9);
+  EXPECT_GE(jump, 0.5);
+  EXPECT_LE(jump, 1.0 + 1e-9);
   // Only observed columns, only 4-12 frames.
   const Eigen::MatrixXd diff = (dirty.table - clean.table).cwiseAbs();
   EXPECT_EQ(diff.rightCols(14).maxCoeff(), 0.0);
