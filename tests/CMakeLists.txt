@@ -42,3 +42,23 @@ if(BBIP_SYSTEM_PYTHON)
             --data ${_cli_out} --out ${CMAKE_CURRENT_BINARY_DIR}/dataset_small.png)
   set_tests_properties(plot.dataset_figure PROPERTIES DEPENDS cli.synth_small LABELS synth)
 endif()
+
+# Trainer and model blob (issue 3).
+bbip_add_gtest(blob_test LABELS blob SOURCES host/blob_test.cpp)
+bbip_add_gtest(train_test LABELS "train;blob" SOURCES host/train_test.cpp)
+
+set(_model_dir ${CMAKE_CURRENT_BINARY_DIR}/cli_model)
+add_test(NAME cli.train_small
+  COMMAND sh -c "mkdir -p \"$1\" && \"$0\" train --data \"$2\" --out \"$1/model.blob\""
+          $<TARGET_FILE:bbip> ${_model_dir} ${_cli_out})
+set_tests_properties(cli.train_small PROPERTIES DEPENDS cli.synth_small
+  PASS_REGULAR_EXPRESSION "model [0-9a-f]+: 3 classes")
+add_test(NAME cli.inspect_good COMMAND $<TARGET_FILE:bbip> inspect ${_model_dir}/model.blob)
+set_tests_properties(cli.inspect_good PROPERTIES DEPENDS cli.train_small
+  PASS_REGULAR_EXPRESSION "verification: ok")
+# A corrupted copy: exit 1 and the status name.
+add_test(NAME cli.inspect_corrupt
+  COMMAND sh -c "cp \"$1/model.blob\" \"$1/bad.blob\" && printf '\\377' | dd of=\"$1/bad.blob\" bs=1 seek=4000 conv=notrunc 2>/dev/null; out=$(\"$0\" inspect \"$1/bad.blob\"); rc=$?; echo \"$out\"; [ $rc -eq 1 ] && echo \"$out\" | grep -q 'verification FAILED: section_crc_mismatch'"
+          $<TARGET_FILE:bbip> ${_model_dir})
+set_tests_properties(cli.inspect_corrupt PROPERTIES DEPENDS cli.train_small)
+set_tests_properties(cli.train_small cli.inspect_good cli.inspect_corrupt PROPERTIES LABELS "blob;train")
