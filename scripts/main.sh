@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
-# The main job: set up, build, simulate the default hug dataset and summarise it.
-# (When the filter lands this becomes: train the default model, replay a switching hug through
-# the firmware, print the result.)
+# The main job: set up, build, simulate the default hug dataset, train the default B-BIP model
+# from it and verify the blob. (When the filter runtime lands, it also replays a switching hug
+# through the firmware and prints the result.)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+mkdir -p out
 scripts/setup.sh
 cmake --preset release >/dev/null
 cmake --build --preset release
 OUT=${BBIP_OUT:-out/hug_default}
 build/release/bin/bbip synth --out "$OUT"
-build/release/bin/bbip data --data "$OUT"
+build/release/bin/bbip train --data "$OUT" --out out/model.blob
+build/release/bin/bbip inspect out/model.blob
