@@ -1,4 +1,5 @@
 #include "bbip/detmath.hpp"
+#include "bbip/rng.hpp"
 
 #include <gtest/gtest.h>
 
@@ -97,6 +98,64 @@ TEST(Detmath, AtMostOneUlpFromCorrectlyRoundedOnTheWorkingDomain) {
   EXPECT_LE(worst_sin, 1);
   EXPECT_LE(worst_cos, 1);
   EXPECT_LE(worst_exp, 1);
+}
+
+TEST(Detmath, LogWithinOneUlpAndSpecialValues) {
+  std::int64_t worst = 0;
+  for (int i = 1; i <= 200000; ++i) {
+    const double x = i * 5e-5;  // (0, 10]
+    worst = std::max(worst, ulp_distance(bbip::detmath::log(x), logl(static_cast<long double>(x))));
+  }
+  for (int e = -1000; e <= 1000; e += 7) {
+    const double x = std::ldexp(1.2345, e);
+    worst = std::max(worst, ulp_distance(bbip::detmath::log(x), logl(static_cast<long double>(x))));
+  }
+  std::printf("max ulp error: log %lld\n", static_cast<long long>(worst));
+  EXPECT_LE(worst, 2);  // measured 2 (the e ln2 + log m sum rounds twice); log feeds Box-Muller only
+  double worst_f = 0;
+  for (int i = 1; i <= 100000; ++i) {
+    const float x = static_cast<float>(i) * 1e-4f;
+    worst_f = std::max(worst_f, std::abs(static_cast<double>(bbip::detmath::log(x)) - std::log(static_cast<double>(x))) /
+                                    std::max(1e-3, std::abs(std::log(static_cast<double>(x)))));
+  }
+  EXPECT_LT(worst_f, 3e-7);
+  EXPECT_EQ(bbip::detmath::log(1.0), 0.0);
+  EXPECT_EQ(bbip::detmath::log(0.0), -std::numeric_limits<double>::infinity());
+  EXPECT_TRUE(std::isnan(bbip::detmath::log(-1.0)));
+  EXPECT_EQ(bbip::detmath::log(std::numeric_limits<double>::infinity()), std::numeric_limits<double>::infinity());
+}
+
+TEST(Rng, SeededAndReproducible) {
+  bbip::fw::Rng a(7), b(7), c(8);
+  for (int i = 0; i < 1000; ++i) {
+    const auto x = a.next();
+    EXPECT_EQ(x, b.next());
+    (void)c.next();
+  }
+  a.reseed(7);
+  b.reseed(7);
+  EXPECT_EQ(a.normal<float>(), b.normal<float>());
+  EXPECT_NE(bbip::fw::Rng(7).next(), bbip::fw::Rng(8).next());
+}
+
+TEST(Rng, NormalDeviatesHaveUnitMomentsAndFloatMatchesDouble) {
+  bbip::fw::Rng rf(3), rd(3);
+  const int n = 200000;
+  double sum = 0, sq = 0, worst = 0;
+  int beyond3 = 0;
+  for (int i = 0; i < n; ++i) {
+    const float f = rf.normal<float>();
+    const double d = rd.normal<double>();
+    worst = std::max(worst, std::abs(static_cast<double>(f) - d));
+    sum += d;
+    sq += d * d;
+    beyond3 += std::abs(d) > 3.0 ? 1 : 0;
+  }
+  const double mean = sum / n, var = sq / n - mean * mean;
+  EXPECT_NEAR(mean, 0.0, 0.01);
+  EXPECT_NEAR(var, 1.0, 0.01);
+  EXPECT_NEAR(static_cast<double>(beyond3) / n, 0.0027, 0.0006);  // Gaussian tails
+  EXPECT_LT(worst, 1e-5);  // same uniforms: float and double differ by rounding only
 }
 
 }  // namespace

@@ -7,8 +7,8 @@
 // aarch64 and Cortex-M. Only std::floor and std::ldexp are used from <cmath>; IEEE 754 defines
 // both results exactly.
 //
-// Accuracy (checked in tests/firmware/detmath_test.cpp against libm over the working domain):
-// double: <= 2 ulp-ish (relative error < 4e-16); float: relative error < 3e-7.
+// Accuracy (measured in tests/firmware/detmath_test.cpp against long double libm): double exp,
+// sin, cos within 1 ulp and log within 2 ulp on the working domain; float within 3e-7 relative.
 // Domain: sin/cos are meant for |x| <= 1e5 (joint angles, phases); beyond that the reduction
 // loses accuracy but stays deterministic. Non-finite input gives NaN (exp(-inf) = 0,
 // exp(+inf) = +inf).
@@ -40,6 +40,7 @@ struct Constants<double> {
   static constexpr int kSinTerms = 8;   // r^3 ... r^17
   static constexpr int kCosTerms = 9;   // r^2 ... r^18
   static constexpr int kExpTerms = 13;  // r^1 ... r^13
+  static constexpr int kLogTerms = 10;  // s^3 ... s^21
 };
 
 template <>
@@ -57,6 +58,7 @@ struct Constants<float> {
   static constexpr int kSinTerms = 5;  // r^3 ... r^11
   static constexpr int kCosTerms = 6;  // r^2 ... r^12
   static constexpr int kExpTerms = 8;  // r^1 ... r^8
+  static constexpr int kLogTerms = 5;  // s^3 ... s^11
 };
 
 // Polynomial coefficients, built at compile time in T itself: n! is exact in T for every n
@@ -174,6 +176,42 @@ T exp(T x) {
     acc = kC.c[i] + r * acc;
   const T er = T(1) + r * acc;
   return std::ldexp(er, static_cast<int>(k));
+}
+
+// Natural logarithm: x = m 2^e with m in [sqrt(1/2), sqrt(2)), log m = 2 atanh((m-1)/(m+1))
+// by its odd series. log(0) = -inf, log(x < 0) = NaN, log(+inf) = +inf.
+template <typename T>
+T log(T x) {
+  if (!(x == x) || x < T(0)) return std::numeric_limits<T>::quiet_NaN();
+  if (x == T(0)) return -std::numeric_limits<T>::infinity();
+  if (x == std::numeric_limits<T>::infinity()) return x;
+  using C = detail::Constants<T>;
+  int e = 0;
+  T m = std::frexp(x, &e);  // m in [0.5, 1), exact
+  if (m < T(0.70710678118654752440)) {
+    m = m * T(2);
+    e -= 1;
+  }
+  const T s = (m - T(1)) / (m + T(1));
+  const T s2 = s * s;
+  constexpr int kN = C::kLogTerms;
+  static constexpr detail::Coefficients<T, kN> kC = [] {
+    detail::Coefficients<T, kN> c{};
+    for (int i = 0; i < kN; ++i)
+      c.c[i] = T(1) / T(2 * i + 3);  // s^3/3, s^5/5, ...
+    return c;
+  }();
+  T acc = T(0);
+  for (int i = kN - 1; i >= 0; --i)
+    acc = kC.c[i] + s2 * acc;
+  const T log_m = T(2) * (s + s * s2 * acc);
+  const T ef = static_cast<T>(e);
+  return ef * C::kLn2Hi + (ef * C::kLn2Lo + log_m);
+}
+
+template <typename T>
+T sqrt(T x) {
+  return std::sqrt(x);  // IEEE 754 requires the correctly rounded result: the same everywhere
 }
 
 }  // namespace bbip::detmath

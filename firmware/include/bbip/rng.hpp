@@ -1,0 +1,74 @@
+// Seeded deterministic random numbers for the filter (process noise, measurement perturbations).
+//
+// xoshiro128** (Blackman and Vigna): 32-bit state words, cheap on a Cortex-M, the same sequence
+// on every target. Normal deviates by Box-Muller from 24-bit uniforms, through detmath, so a
+// float and a double instantiation draw the same numbers up to rounding.
+#pragma once
+
+#include <cstdint>
+
+#include "bbip/detmath.hpp"
+
+namespace bbip::fw {
+
+class Rng {
+ public:
+  explicit Rng(std::uint64_t seed = 1) { reseed(seed); }
+
+  void reseed(std::uint64_t seed) {
+    // splitmix64 expands the seed into a non-zero state.
+    for (int i = 0; i < 4; i += 2) {
+      seed += 0x9E3779B97F4A7C15ull;
+      std::uint64_t z = seed;
+      z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+      z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+      z ^= z >> 31;
+      s_[i] = static_cast<std::uint32_t>(z);
+      s_[i + 1] = static_cast<std::uint32_t>(z >> 32);
+    }
+    if ((s_[0] | s_[1] | s_[2] | s_[3]) == 0u) s_[0] = 1u;
+    has_spare_ = false;
+  }
+
+  std::uint32_t next() {
+    const std::uint32_t result = rotl(s_[1] * 5u, 7) * 9u;
+    const std::uint32_t t = s_[1] << 9;
+    s_[2] ^= s_[0];
+    s_[3] ^= s_[1];
+    s_[1] ^= s_[2];
+    s_[0] ^= s_[3];
+    s_[2] ^= t;
+    s_[3] = rotl(s_[3], 11);
+    return result;
+  }
+
+  // Uniform in (0, 1]: k / 2^24 for k in [1, 2^24], exact in float and double.
+  template <typename T>
+  T uniform() {
+    return static_cast<T>((next() >> 8) + 1u) * T(5.9604644775390625e-8);
+  }
+
+  // Standard normal deviate; Box-Muller yields two per pair of uniforms.
+  template <typename T>
+  T normal() {
+    if (has_spare_) {
+      has_spare_ = false;
+      return static_cast<T>(spare_);
+    }
+    const T u1 = uniform<T>();
+    const T u2 = uniform<T>();
+    const T r = detmath::sqrt(T(-2) * detmath::log(u1));
+    const T a = T(6.283185307179586476925) * u2;
+    spare_ = static_cast<double>(r * detmath::sin(a));
+    has_spare_ = true;
+    return r * detmath::cos(a);
+  }
+
+ private:
+  static std::uint32_t rotl(std::uint32_t x, int k) { return (x << k) | (x >> (32 - k)); }
+  std::uint32_t s_[4] = {};
+  double spare_ = 0.0;
+  bool has_spare_ = false;
+};
+
+}  // namespace bbip::fw
