@@ -3,4 +3,4 @@
 # exceptions, no RTTI) when compiled into a firmware image.
 add_library(bbip_firmware INTERFACE)
 target_include_directories(bbip_firmware INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(bbip_firmware INTERFACE Eigen3::Eigen bbip_fp_policy)
+target_link_libraries(bbip_firmware INTERFACE Eigen3::Eigen bbip_fp_policy bbip_blob_verify)
