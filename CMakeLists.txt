@@ -12,6 +12,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(BBIP_BUILD_HOST_TOOLS "Build the bbip host command" ON)
 option(BBIP_BUILD_TESTS "Build the tests" ON)
+option(BBIP_SANITIZE "This build is instrumented with sanitizers (set by the asan preset)" OFF)
 option(BBIP_DETERMINISTIC "Bit-exact floating point across targets (no FMA contraction, no Eigen SIMD)" ON)
 
 include(cmake/BbipCompileOptions.cmake)
@@ -20,6 +21,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 add_subdirectory(model_blob)
 add_subdirectory(firmware)
+add_subdirectory(codegen)
 if(BBIP_BUILD_HOST_TOOLS)
   add_subdirectory(host_tools)
 endif()
