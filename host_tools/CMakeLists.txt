@@ -19,5 +19,11 @@ target_link_libraries(bbip_host
   PUBLIC bbip_firmware bbip_blob_writer Eigen3::Eigen
   PRIVATE bbip_warnings yaml-cpp urdfdom::urdfdom_model)
 
+# The replay harness: the firmware filter instantiated for every model compiled in.
+add_library(bbip_replay STATIC src/replay.cpp)
+target_link_libraries(bbip_replay
+  PUBLIC bbip_host bbip_firmware
+  PRIVATE bbip_warnings bbip_model_hug_default bbip_model_hug_default_bip)
+
 add_executable(bbip src/main.cpp)
-target_link_libraries(bbip PRIVATE bbip_host bbip_warnings CLI11::CLI11)
+target_link_libraries(bbip PRIVATE bbip_host bbip_replay bbip_codegen bbip_warnings CLI11::CLI11)

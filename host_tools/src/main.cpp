@@ -3,6 +3,8 @@
 //   data    read a dataset through the reader (validates every file) and print its summary
 //   train   learn a B-BIP model (or plain BIP with --single-class) and write the blob
 //   inspect print a blob's header, dimensions and sections, and verify it
+//   codegen generate model_dims.hpp and model_data.cpp from a blob
+//   replay  run the firmware filter over recorded demos with a simulated 120 Hz clock
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -12,9 +14,11 @@
 #include <map>
 
 #include "bbip/blob/verify.hpp"
+#include "bbip/codegen/codegen.hpp"
 #include "bbip/host/config.hpp"
 #include "bbip/host/dataset.hpp"
 #include "bbip/host/model.hpp"
+#include "bbip/host/replay.hpp"
 #include "bbip/host/synth.hpp"
 #include "bbip/host/train.hpp"
 #include "bbip/host/urdf_model.hpp"
@@ -205,6 +209,68 @@ int run_inspect(const std::string& path) {
   return 0;
 }
 
+int run_codegen(const std::string& blob, const std::string& out, const std::string& name) {
+  const auto bytes = read_file_bytes(blob);
+  const auto g =
+      bbip::codegen::generate(bytes, name, std::filesystem::path(blob).filename().string());
+  bbip::codegen::write(g, out);
+  std::printf(
+      "bbip codegen: wrote %s/model_dims.hpp and %s/model_data.cpp (namespace bbip::model::%s)\n",
+      out.c_str(), out.c_str(), name.c_str());
+  return 0;
+}
+
+struct ReplayArgs {
+  std::string model, demo, out;
+  bbip::fw::FilterConfig filter;
+};
+
+int run_replay(const ReplayArgs& a) {
+  namespace fs = std::filesystem;
+  const auto engine = make_replay_engine(read_file_bytes(a.model), a.filter);
+  std::vector<fs::path> demos;
+  const bool dir = fs::is_directory(a.demo);
+  if (dir) {
+    for (const auto& e : fs::recursive_directory_iterator(a.demo)) {
+      if (e.is_regular_file() && e.path().extension() == ".csv") demos.push_back(e.path());
+    }
+    std::sort(demos.begin(), demos.end());
+    fs::create_directories(a.out);
+  } else {
+    demos.push_back(a.demo);
+  }
+  if (demos.empty()) throw std::runtime_error(a.demo + ": no .csv demos");
+  std::printf("bbip replay: firmware %s, %zu demo(s)\n", engine->model_name(), demos.size());
+  double mse_sum = 0;
+  int with_truth = 0;
+  for (const auto& p : demos) {
+    const auto table = read_csv(p);
+    const ReplayResult r = engine->run(table);
+    const std::string out = dir ? (fs::path(a.out) / fs::relative(p, a.demo)).string() : a.out;
+    if (dir) fs::create_directories(fs::path(out).parent_path());
+    write_replay_csv(out, *engine, r);
+    const auto& last = r.rows.back();
+    std::printf("  %s: %zu ticks (%u updated, %u predict-only, %u rejected, %u faults)", p.c_str(),
+                r.rows.size(), r.counters.updates, r.counters.predict_only,
+                r.counters.rejected_non_finite + r.counters.rejected_implausible,
+                r.counters.state_faults);
+    if (r.mse >= 0) {
+      std::printf(", MSE %.5f rad^2", r.mse);
+      mse_sum += r.mse;
+      ++with_truth;
+    }
+    std::printf("\n    final phase %.3f, class probabilities", last.phase);
+    const auto names = engine->class_names();
+    for (std::size_t c = 0; c < names.size(); ++c)
+      std::printf(" %s %.3f", names[c].c_str(), last.class_probability[c]);
+    std::printf("\n");
+  }
+  if (with_truth > 1)
+    std::printf("  mean MSE over %d demos: %.5f rad^2\n", with_truth, mse_sum / with_truth);
+  std::printf("  wrote %s\n", a.out.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -248,12 +314,35 @@ int main(int argc, char** argv) {
   auto* in = app.add_subcommand("inspect", "print and verify a model blob (exit 1 if bad)");
   in->add_option("blob", inspect_path, "model blob")->required();
 
+  std::string cg_blob, cg_out, cg_name = "model";
+  auto* cg =
+      app.add_subcommand("codegen", "generate model_dims.hpp and model_data.cpp from a blob");
+  cg->add_option("blob", cg_blob, "model blob")->required();
+  cg->add_option("--out", cg_out, "output directory")->required();
+  cg->add_option("--name", cg_name, "C++ namespace: bbip::model::<name>")->capture_default_str();
+
+  ReplayArgs rp;
+  auto* r = app.add_subcommand("replay", "run the firmware filter over recorded demos (120 Hz)");
+  r->add_option("--model", rp.model, "model blob (dimensions of a compiled-in firmware build)")
+      ->required();
+  r->add_option("--demo", rp.demo, "a demo CSV, or a directory of them")->required();
+  r->add_option("--out", rp.out, "predictions CSV (a directory when --demo is one)")->required();
+  r->add_option("--lookahead", rp.filter.phase_lookahead_ticks,
+                "phase look-ahead in ticks (actuator latency)")
+      ->capture_default_str();
+  r->add_option("--smoothing", rp.filter.class_smoothing, "class-probability smoothing a in [0, 1)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0f, 0.999f));
+  r->add_option("--seed", rp.filter.seed, "filter noise seed")->capture_default_str();
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*s) return run_synth(synth, synth_config);
     if (*d) return run_data(data_dir, data_config);
     if (*t) return run_train(train_data, train_config, train_out, single_class);
     if (*in) return run_inspect(inspect_path);
+    if (*cg) return run_codegen(cg_blob, cg_out, cg_name);
+    if (*r) return run_replay(rp);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bbip: error: %s\n", e.what());
     return 1;

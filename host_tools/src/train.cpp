@@ -180,12 +180,15 @@ LdaModel fit_lda(const Eigen::MatrixXd& X, const std::vector<int>& labels,
     V1.col(i) = eig.eigenvectors().col(nd - 1 - i);
   }
   Eigen::Index rank = 0;
-  while (rank < S1.size() && S1(rank) > kTol) ++rank;
+  while (rank < S1.size() && S1(rank) > kTol)
+    ++rank;
   if (rank == 0) throw std::invalid_argument("LDA: observed DoFs have no within-class variance");
   // scalings = (Vt[:rank] / std).T / S[:rank]  (D x rank)
   Eigen::MatrixXd scalings = V1.leftCols(rank);
-  for (Eigen::Index d = 0; d < D; ++d) scalings.row(d) /= std_dev(d);
-  for (Eigen::Index r = 0; r < rank; ++r) scalings.col(r) /= S1(r);
+  for (Eigen::Index d = 0; d < D; ++d)
+    scalings.row(d) /= std_dev(d);
+  for (Eigen::Index r = 0; r < rank; ++r)
+    scalings.col(r) /= S1(r);
   // 2) Between-class scaling.
   const double fac2 = 1.0 / static_cast<double>(C - 1);
   Eigen::MatrixXd Mb(C, D);
@@ -430,10 +433,9 @@ void write_split_manifest(const std::filesystem::path& path, const std::filesyst
   std::snprintf(id, sizeof id, "%08x", model_id);
   e << YAML::BeginMap;
   e << YAML::Key << "model_id" << YAML::Value << id;
-  e << YAML::Key << "dataset" << YAML::Value
-    << std::filesystem::absolute(data).lexically_normal().string();
-  e << YAML::Key << "config" << YAML::Value
-    << std::filesystem::absolute(config.path).lexically_normal().string();
+  // As given on the command line: the manifest stays meaningful when committed or moved.
+  e << YAML::Key << "dataset" << YAML::Value << data.lexically_normal().generic_string();
+  e << YAML::Key << "config" << YAML::Value << config.path.filename().generic_string();
   e << YAML::Key << "split_seed" << YAML::Value << config.train.split_seed;
   e << YAML::Key << "single_class" << YAML::Value << options.single_class;
   e << YAML::Key << "classes" << YAML::Value << YAML::BeginMap;
