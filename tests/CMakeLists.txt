@@ -62,3 +62,73 @@ add_test(NAME cli.inspect_corrupt
           $<TARGET_FILE:bbip> ${_model_dir})
 set_tests_properties(cli.inspect_corrupt PROPERTIES DEPENDS cli.train_small)
 set_tests_properties(cli.train_small cli.inspect_good cli.inspect_corrupt PROPERTIES LABELS "blob;train")
+
+# Runtime, codegen and replay (issue 4).
+bbip_add_gtest(filter_test LABELS runtime SOURCES runtime/filter_test.cpp LIBS bbip_model_hug_default bbip_model_hug_default_bip)
+# The no-heap proof replaces malloc and operator new; sanitizers bring their own allocator, so it
+# runs in the plain presets (release, debug), which is what ships.
+if(NOT BBIP_SANITIZE)
+  add_executable(alloc_test runtime/alloc_test.cpp)
+  target_link_libraries(alloc_test PRIVATE bbip_firmware bbip_model_hug_default bbip_warnings GTest::gtest_main ${CMAKE_DL_LIBS})
+  # operator delete frees what our operator new took from the real malloc: not a mismatch.
+  target_compile_options(alloc_test PRIVATE -Wno-mismatched-new-delete)
+  gtest_discover_tests(alloc_test PROPERTIES LABELS runtime DISCOVERY_TIMEOUT 60)
+endif()
+
+# Benchmarks (built, not run by ctest: speed targets belong in benchmarks you rerun).
+find_package(benchmark REQUIRED)
+add_library(bbip_bench_paper_blob STATIC bench/paper_blob.cpp)
+target_link_libraries(bbip_bench_paper_blob PUBLIC bbip_host bbip_model_hug_default PRIVATE bbip_warnings)
+add_executable(tick_benchmark bench/tick_benchmark.cpp)
+target_link_libraries(tick_benchmark PRIVATE bbip_bench_paper_blob bbip_warnings benchmark::benchmark)
+# The same code built for speed only, for comparison: not bit-exact across targets.
+add_executable(tick_benchmark_fast bench/tick_benchmark.cpp)
+target_link_libraries(tick_benchmark_fast PRIVATE bbip_bench_paper_blob bbip_warnings benchmark::benchmark)
+target_compile_options(tick_benchmark_fast PRIVATE -march=native -ffast-math -ffp-contract=fast -UEIGEN_DONT_VECTORIZE)
+# A smoke run so the benchmark binary keeps working (one short repetition, no timing asserted).
+add_test(NAME bench.tick_smoke COMMAND tick_benchmark --benchmark_min_time=0.01)
+set_tests_properties(bench.tick_smoke PROPERTIES LABELS runtime)
+
+# The tiny 2-class model: dataset -> bbip train -> bbip-codegen -> its own firmware instantiation.
+add_executable(make_toy_dataset tools/make_toy_dataset.cpp)
+target_link_libraries(make_toy_dataset PRIVATE bbip_host bbip_warnings)
+set(_toy ${CMAKE_CURRENT_BINARY_DIR}/toy)
+add_custom_command(
+  OUTPUT ${_toy}/toy.blob
+  COMMAND make_toy_dataset ${_toy}/ds 2 12 2 3 5
+  COMMAND bbip train --data ${_toy}/ds --config ${CMAKE_CURRENT_SOURCE_DIR}/data/toy_model.yaml --out ${_toy}/toy.blob
+  DEPENDS make_toy_dataset bbip ${CMAKE_CURRENT_SOURCE_DIR}/data/toy_model.yaml
+  COMMENT "training the tiny test model"
+  VERBATIM)
+add_custom_target(bbip_toy_blob DEPENDS ${_toy}/toy.blob)
+bbip_add_model(bbip_model_toy ${_toy}/toy.blob toy)
+add_executable(tiny_model_test runtime/tiny_model_test.cpp)
+target_link_libraries(tiny_model_test PRIVATE bbip_host bbip_model_toy bbip_warnings GTest::gtest_main)
+target_compile_definitions(tiny_model_test PRIVATE BBIP_TOY_DATASET="${_toy}/ds")
+gtest_discover_tests(tiny_model_test PROPERTIES LABELS runtime DISCOVERY_TIMEOUT 60)
+# bbip replay has no firmware build for the toy's dimensions: a clear error, exit 1.
+add_test(NAME cli.replay_unknown_dims
+  COMMAND sh -c "out=$(\"$0\" replay --model \"$1\" --demo \"$2\" --out /dev/null 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 1 ] && echo \"$out\" | grep -q 'no firmware build for this model'"
+          $<TARGET_FILE:bbip> ${_toy}/toy.blob ${_toy}/ds/k0/d000.csv)
+
+# Golden replay (PX4's change indicator): the committed switching demo through the committed
+# default model must give the committed predictions to the last bit. After an intended change:
+#   build/release/bin/bbip replay --model codegen/models/hug_default.blob \
+#     --demo tests/golden/left_high_to_right_high_s01_d01.csv \
+#     --out tests/golden/left_high_to_right_high_s01_d01.replay.csv
+# and commit the new file with the reason.
+set(_golden ${PROJECT_SOURCE_DIR}/tests/golden/left_high_to_right_high_s01_d01)
+add_test(NAME golden.switching_replay
+  COMMAND sh -c "\"$0\" replay --model \"$1\" --demo \"$2.csv\" --out \"$3\" && cmp \"$2.replay.csv\" \"$3\""
+          $<TARGET_FILE:bbip> ${PROJECT_SOURCE_DIR}/codegen/models/hug_default.blob ${_golden}
+          ${CMAKE_CURRENT_BINARY_DIR}/golden_replay.csv)
+# The committed default models are what the documented commands make (bit for bit).
+add_test(NAME models.default_blobs_reproduce
+  COMMAND sh -c "set -e; d=\"$1/regen\"; rm -rf \"$d\"; mkdir -p \"$d\"; cd \"$d\"; \"$0\" synth --out out/hug_default >/dev/null; \"$0\" train --data out/hug_default --out a.blob >/dev/null; \"$0\" train --data out/hug_default --out b.blob --single-class >/dev/null; cmp a.blob \"$2/hug_default.blob\"; cmp b.blob \"$2/hug_default_bip.blob\""
+          $<TARGET_FILE:bbip> ${CMAKE_CURRENT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/codegen/models)
+# bbip codegen from the command line writes the two files.
+add_test(NAME cli.codegen
+  COMMAND sh -c "\"$0\" codegen \"$1\" --out \"$2\" --name hug && grep -q 'kMembersPerClass' \"$2/model_dims.hpp\" && grep -q 'alignas(16) const std::uint8_t kBlob' \"$2/model_data.cpp\""
+          $<TARGET_FILE:bbip> ${PROJECT_SOURCE_DIR}/codegen/models/hug_default.blob ${CMAKE_CURRENT_BINARY_DIR}/codegen_cli)
+set_tests_properties(cli.replay_unknown_dims golden.switching_replay models.default_blobs_reproduce cli.codegen
+  PROPERTIES LABELS runtime)

@@ -8,6 +8,7 @@
 #include <random>
 #include <set>
 
+#include "../tools/toy_dataset.hpp"
 #include "bbip/host/config.hpp"
 #include "bbip/host/dataset.hpp"
 #include "bbip/host/model.hpp"
@@ -28,37 +29,7 @@ fs::path scratch(const std::string& name) {
   return p;
 }
 
-// A synthetic dataset of any shape: class c's DoF d follows a + c-dependent sine of phase, with
-// noise; T varies per demo.
-fs::path write_toy_dataset(const fs::path& root, int classes, int demos, int Do, int Dc,
-                           unsigned seed) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> noise(0.0, 0.01);
-  std::uniform_int_distribution<int> len(80, 160);
-  std::vector<std::string> header = {"t"};
-  for (int i = 0; i < Do; ++i)
-    header.push_back("o" + std::to_string(i));
-  for (int i = 0; i < Dc; ++i)
-    header.push_back("c" + std::to_string(i));
-  for (int c = 0; c < classes; ++c) {
-    fs::create_directories(root / ("k" + std::to_string(c)));
-    for (int n = 0; n < demos; ++n) {
-      const int T = len(rng);
-      Eigen::MatrixXd m(T, 1 + Do + Dc);
-      for (int t = 0; t < T; ++t) {
-        const double x = static_cast<double>(t) / (T - 1);
-        m(t, 0) = t / 120.0;
-        for (int d = 0; d < Do + Dc; ++d) {
-          m(t, 1 + d) = (0.3 + 0.2 * c) * std::sin(3.0 * x + d) + 0.1 * c * x + noise(rng);
-        }
-      }
-      char name[32];
-      std::snprintf(name, sizeof name, "d%03d.csv", n);
-      write_csv(root / ("k" + std::to_string(c)) / name, header, m, 6);
-    }
-  }
-  return root;
-}
+using bbip::test::write_toy_dataset;
 
 Config toy_config(const fs::path& dir, int Do, int Dc, const std::string& extra = "") {
   std::string y = "dataset:\n  observed: [";
@@ -280,10 +251,14 @@ TEST(Train, ModelStructure) {
     EXPECT_LT(m.ensembles[static_cast<std::size_t>(c)].col(0).cwiseAbs().maxCoeff(), 0.06);
   }
   EXPECT_NEAR(psum, 1.0, 1e-12);
-  // R: diagonal, the squared fit residual (mm-level for mocap).
+  // R: diagonal, the configured scale times the mean squared fit residual of each observed DoF.
   EXPECT_TRUE(m.measurement_noise.isDiagonal());
+  for (int d = 0; d < 9; ++d) {
+    const double want =
+        t.cfg.train.measurement_noise_scale * t.report.fit_rms(d) * t.report.fit_rms(d);
+    EXPECT_NEAR(m.measurement_noise(d, d), want, 1e-12 * want);
+  }
   EXPECT_GT(m.measurement_noise.diagonal().minCoeff(), 1e-8);
-  EXPECT_LT(m.measurement_noise.diagonal().maxCoeff(), 1e-3);
   EXPECT_EQ(m.lda.projection.cols(), 2);
   // The blob verifies against the dimensions the firmware would be built with.
   const auto bytes = m.to_blob();

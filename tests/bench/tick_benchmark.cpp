@@ -1,0 +1,78 @@
+// One filter tick at the default model's scale and at the paper's (3 classes, 439 members,
+// 9 + 14 DoFs, 9 basis functions: state 209). Run:
+//   build/release/bin/tick_benchmark --benchmark_repetitions=5 --benchmark_report_aggregates_only
+// tick_benchmark_fast is the same code built for speed only (-march=native -ffast-math, Eigen
+// SIMD): not bit-exact, for comparison.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <memory>
+#include <vector>
+
+#include "bbip/blended_filter.hpp"
+#include "bbip/model/hug_default/model_dims.hpp"
+
+namespace {
+
+using DefaultDims = bbip::model::hug_default::Dims;
+
+struct PaperDims {
+  static constexpr int kClasses = 3, kObserved = 9, kControlled = 14, kBasis = 9, kLdaRank = 2;
+  static constexpr int kMembers = 439;
+  static constexpr std::array<int, 3> kMembersPerClass = {146, 147, 146};
+};
+
+}  // namespace
+
+// The paper-scale blob (paper_blob.cpp: built without -march=native, since it uses the host's
+// Eigen types and mixing alignment settings across translation units breaks Eigen).
+const std::vector<std::uint8_t>& paper_blob();
+
+namespace {
+
+template <typename Dims>
+void BM_Tick(benchmark::State& state, const std::uint8_t* blob, std::size_t size) {
+  using Filter = bbip::fw::BlendedFilter<Dims, float>;
+  auto f = std::make_unique<Filter>();
+  if (f->init(blob, size, {}) != bbip::blob::Status::kOk) {
+    state.SkipWithError("blob does not verify");
+    return;
+  }
+  float y[Dims::kObserved] = {0.7f, 0.0f, 0.85f, 0.55f, -0.2f, 0.3f, 0.55f, 0.2f, 0.3f};
+  typename Filter::Output out;
+  int t = 0;
+  std::vector<double> us;  // every tick's own duration, for the median and p99
+  us.reserve(1 << 16);
+  for (auto _ : state) {
+    y[5] = 0.1f + 0.4f * static_cast<float>(t % 480) / 480.0f;
+    const auto t0 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(f->tick(y, &out));
+    benchmark::ClobberMemory();
+    const auto t1 = std::chrono::steady_clock::now();
+    if (us.size() < us.capacity())
+      us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    if (++t % 480 == 0) f->reset();
+  }
+  std::sort(us.begin(), us.end());
+  if (!us.empty()) {
+    state.counters["p50_us"] = us[us.size() / 2];
+    state.counters["p99_us"] = us[std::min(us.size() - 1, us.size() * 99 / 100)];
+  }
+  state.counters["members"] = Dims::kMembers;
+  state.counters["sizeof_filter_bytes"] = static_cast<double>(sizeof(Filter));
+}
+
+void BM_TickDefaultModel(benchmark::State& s) {
+  BM_Tick<DefaultDims>(s, bbip::model::hug_default::kBlob, bbip::model::hug_default::kBlobSize);
+}
+void BM_TickPaperScale(benchmark::State& s) {
+  BM_Tick<PaperDims>(s, paper_blob().data(), paper_blob().size());
+}
+BENCHMARK(BM_TickDefaultModel)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_TickPaperScale)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

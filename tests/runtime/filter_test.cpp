@@ -1,0 +1,238 @@
+// The B-BIP runtime on the default model: init checks, input handling, determinism, precision.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "bbip/blended_filter.hpp"
+#include "bbip/host/dataset.hpp"
+#include "bbip/host/model.hpp"
+#include "bbip/model/hug_default/model_dims.hpp"
+#include "bbip/model/hug_default_bip/model_dims.hpp"
+
+namespace {
+
+using Dims = bbip::model::hug_default::Dims;
+using BipDims = bbip::model::hug_default_bip::Dims;
+using Filter = bbip::fw::BlendedFilter<Dims, float>;
+using FilterD = bbip::fw::BlendedFilter<Dims, double>;
+using bbip::fw::TickStatus;
+namespace blob = bbip::blob;
+
+const std::uint8_t* kBlob = bbip::model::hug_default::kBlob;
+const std::size_t kBlobSize = bbip::model::hug_default::kBlobSize;
+
+// The committed switching demo used by the golden replay.
+const bbip::host::Demo& demo() {
+  static const bbip::host::Demo d = bbip::host::select_columns(
+      bbip::host::read_csv(std::string(BBIP_SOURCE_DIR) +
+                           "/tests/golden/left_high_to_right_high_s01_d01.csv"),
+      {{Dims::kObservedNames.begin(), Dims::kObservedNames.end()},
+       {Dims::kControlledNames.begin(), Dims::kControlledNames.end()}},
+      "");
+  return d;
+}
+
+template <typename F>
+std::unique_ptr<F> make(const bbip::fw::FilterConfig& cfg = {}) {
+  auto f = std::make_unique<F>();
+  EXPECT_EQ(f->init(kBlob, kBlobSize, cfg), blob::Status::kOk);
+  return f;
+}
+
+template <typename F, typename S>
+void run(F& f, std::vector<typename F::Output>& out) {
+  const auto& d = demo();
+  S y[Dims::kObserved];
+  for (Eigen::Index i = 0; i < d.observed.rows(); ++i) {
+    for (int k = 0; k < Dims::kObserved; ++k)
+      y[k] = static_cast<S>(d.observed(i, k));
+    typename F::Output o;
+    EXPECT_EQ(f.tick(y, &o), TickStatus::kUpdated);
+    out.push_back(o);
+  }
+}
+
+TEST(Runtime, VerifiesTheBlobAgainstItsCompileTimeDimensions) {
+  auto f = std::make_unique<Filter>();
+  // The plain-BIP blob has other dimensions: refused.
+  EXPECT_EQ(
+      f->init(bbip::model::hug_default_bip::kBlob, bbip::model::hug_default_bip::kBlobSize, {}),
+      blob::Status::kDimensionMismatch);
+  Filter::Output o;
+  EXPECT_EQ(f->tick(nullptr, &o), TickStatus::kNotInitialised);
+  // A corrupted copy: refused with the CRC status.
+  std::vector<std::uint8_t> bad(kBlob, kBlob + kBlobSize);
+  bad[kBlobSize / 2] ^= 0x40;
+  EXPECT_EQ(f->init(bad.data(), bad.size(), {}), blob::Status::kSectionCrcMismatch);
+  EXPECT_EQ(f->init(kBlob, kBlobSize - 1, {}), blob::Status::kSizeMismatch);
+  EXPECT_EQ(f->init(kBlob, kBlobSize, {}), blob::Status::kOk);
+}
+
+TEST(Runtime, RepeatedRunsAreBitIdentical) {
+  auto a = make<Filter>();
+  auto b = make<Filter>();
+  std::vector<Filter::Output> oa, ob;
+  run<Filter, float>(*a, oa);
+  run<Filter, float>(*b, ob);
+  ASSERT_EQ(oa.size(), ob.size());
+  EXPECT_EQ(std::memcmp(oa.data(), ob.data(), oa.size() * sizeof(Filter::Output)), 0);
+  // reset() returns to exactly the same prior and noise stream.
+  a->reset();
+  std::vector<Filter::Output> oc;
+  run<Filter, float>(*a, oc);
+  EXPECT_EQ(std::memcmp(oa.data(), oc.data(), oa.size() * sizeof(Filter::Output)), 0);
+  // Another seed draws other noise.
+  bbip::fw::FilterConfig cfg;
+  cfg.seed = 2;
+  auto d = make<Filter>(cfg);
+  std::vector<Filter::Output> od;
+  run<Filter, float>(*d, od);
+  EXPECT_NE(std::memcmp(oa.data(), od.data(), oa.size() * sizeof(Filter::Output)), 0);
+}
+
+TEST(Runtime, DoublePrecisionInstantiationAgreesWithFloat) {
+  auto f = make<Filter>();
+  auto g = make<FilterD>();
+  std::vector<Filter::Output> of;
+  std::vector<FilterD::Output> og;
+  run<Filter, float>(*f, of);
+  run<FilterD, double>(*g, og);
+  double worst = 0, worst_p = 0, worst_phase = 0;
+  for (std::size_t i = 0; i < of.size(); ++i) {
+    for (int k = 0; k < Dims::kControlled; ++k) {
+      worst = std::max(worst, std::abs(of[i].controlled[static_cast<std::size_t>(k)] -
+                                       og[i].controlled[static_cast<std::size_t>(k)]));
+    }
+    for (int c = 0; c < Dims::kClasses; ++c) {
+      worst_p = std::max(worst_p, std::abs(of[i].class_probability[static_cast<std::size_t>(c)] -
+                                           og[i].class_probability[static_cast<std::size_t>(c)]));
+    }
+    worst_phase = std::max(worst_phase, std::abs(of[i].phase - og[i].phase));
+  }
+  std::printf(
+      "float vs double over %zu ticks: controlled %.3g rad, class probability %.3g, phase %.3g\n",
+      of.size(), worst, worst_p, worst_phase);
+  // Bound: see docs/runtime.md (float rounding of ~1e-7 relative, amplified by the gain over a
+  // few hundred ticks; the LDA posterior is a smooth function of the observation).
+  EXPECT_LT(worst, 1e-3);
+  EXPECT_LT(worst_p, 1e-3);
+  EXPECT_LT(worst_phase, 1e-3);
+}
+
+TEST(Runtime, MissingObservationIsPredictOnly) {
+  auto f = make<Filter>();
+  Filter::Output o;
+  EXPECT_EQ(f->tick(nullptr, &o), TickStatus::kPredictOnly);
+  EXPECT_EQ(f->counters().predict_only, 1u);
+  EXPECT_GT(o.phase, 0.0f);  // phase still propagates
+}
+
+TEST(Runtime, BadObservationsAreRejectedAndNeverReachTheState) {
+  // A NaN or an impossible value must leave exactly the state a predict-only tick leaves.
+  for (const float bad :
+       {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(), 42.0f}) {
+    auto a = make<Filter>();
+    auto b = make<Filter>();
+    float y[Dims::kObserved];
+    for (int k = 0; k < Dims::kObserved; ++k)
+      y[k] = static_cast<float>(demo().observed(0, k));
+    y[4] = bad;
+    Filter::Output oa, ob;
+    const TickStatus st = a->tick(y, &oa);
+    EXPECT_EQ(st, std::isnan(bad) || std::isinf(bad) ? TickStatus::kRejectedNonFinite
+                                                     : TickStatus::kRejectedImplausible);
+    EXPECT_EQ(b->tick(nullptr, &ob), TickStatus::kPredictOnly);
+    EXPECT_EQ(std::memcmp(&oa, &ob, sizeof oa), 0);
+    for (int j = 0; j < Dims::kMembers; j += 37) {
+      EXPECT_EQ(std::memcmp(a->member(j), b->member(j), sizeof(float) * Dims::kState), 0);
+    }
+    const auto& c = a->counters();
+    EXPECT_EQ(c.rejected_non_finite + c.rejected_implausible, 1u);
+  }
+}
+
+TEST(Runtime, NumericalBlowUpIsDetectedAndReset) {
+  // Let absurd values through the plausibility gate: the filter must notice the non-finite
+  // numbers, reset to the prior and report it, never output NaN.
+  bbip::fw::FilterConfig cfg;
+  cfg.max_abs_observation = 3e38f;
+  auto f = make<Filter>(cfg);
+  float y[Dims::kObserved];
+  for (int k = 0; k < Dims::kObserved; ++k)
+    y[k] = 3e38f;
+  Filter::Output o;
+  EXPECT_EQ(f->tick(y, &o), TickStatus::kStateFault);
+  EXPECT_EQ(f->counters().state_faults, 1u);
+  EXPECT_TRUE(std::isfinite(o.phase));
+  for (float v : o.controlled)
+    EXPECT_TRUE(std::isfinite(v));
+  // And it carries on normally.
+  for (int k = 0; k < Dims::kObserved; ++k)
+    y[k] = static_cast<float>(demo().observed(0, k));
+  EXPECT_EQ(f->tick(y, &o), TickStatus::kUpdated);
+}
+
+TEST(Runtime, ClassProbabilitiesFollowTheSwitch) {
+  auto f = make<Filter>();
+  std::vector<Filter::Output> out;
+  run<Filter, float>(*f, out);
+  for (const auto& o : out) {
+    float sum = 0;
+    for (float p : o.class_probability)
+      sum += p;
+    ASSERT_NEAR(sum, 1.0f, 1e-5f);
+    ASSERT_GE(o.phase, 0.0f);
+    ASSERT_LE(o.phase, 1.0f);
+    ASSERT_GE(o.phase_velocity, 0.0f);
+  }
+  // left_high_to_right_high: ends right-high (index 2 in the default model).
+  EXPECT_EQ(std::string(Dims::kClassNames[2]), "right_high");
+  EXPECT_GT(out.back().class_probability[2], 0.5f);
+}
+
+TEST(Runtime, PlainBipIsTheOneClassCaseOfTheSameCode) {
+  auto f = std::make_unique<bbip::fw::BlendedFilter<BipDims, float>>();
+  ASSERT_EQ(
+      f->init(bbip::model::hug_default_bip::kBlob, bbip::model::hug_default_bip::kBlobSize, {}),
+      blob::Status::kOk);
+  float y[BipDims::kObserved];
+  bbip::fw::BlendedFilter<BipDims, float>::Output o;
+  for (Eigen::Index i = 0; i < demo().observed.rows(); ++i) {
+    for (int k = 0; k < BipDims::kObserved; ++k)
+      y[k] = static_cast<float>(demo().observed(i, k));
+    ASSERT_EQ(f->tick(y, &o), TickStatus::kUpdated);
+    ASSERT_EQ(o.class_probability[0], 1.0f);
+  }
+  EXPECT_GT(o.phase, 0.5f);
+}
+
+TEST(Runtime, CollapsedEnsembleStaysHealthy) {
+  // Every member identical: the innovation covariance is R alone; the filter must stay finite.
+  bbip::host::TrainedModel m = bbip::host::TrainedModel::from_view([] {
+    static std::vector<float> ws(81);
+    static blob::ModelView v;
+    blob::verify(kBlob, kBlobSize, nullptr, ws.data(), ws.size(), &v);
+    return v;
+  }());
+  for (auto& e : m.ensembles) {
+    for (Eigen::Index r = 1; r < e.rows(); ++r)
+      e.row(r) = e.row(0);
+  }
+  const auto bytes = m.to_blob();
+  auto f = std::make_unique<Filter>();
+  ASSERT_EQ(f->init(bytes.data(), bytes.size(), {}), blob::Status::kOk);
+  float y[Dims::kObserved];
+  Filter::Output o;
+  for (Eigen::Index i = 0; i < demo().observed.rows(); ++i) {
+    for (int k = 0; k < Dims::kObserved; ++k)
+      y[k] = static_cast<float>(demo().observed(i, k));
+    ASSERT_EQ(f->tick(y, &o), TickStatus::kUpdated) << "tick " << i;
+  }
+  EXPECT_TRUE(std::isfinite(o.phase));
+}
+
+}  // namespace
