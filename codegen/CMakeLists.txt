@@ -3,7 +3,7 @@
 if(BBIP_BUILD_HOST_TOOLS)
   add_library(bbip_codegen STATIC src/codegen.cpp)
   target_include_directories(bbip_codegen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(bbip_codegen PUBLIC bbip_blob_verify PRIVATE bbip_warnings)
+  target_link_libraries(bbip_codegen PUBLIC bbip_blob_writer PRIVATE bbip_warnings)
   add_executable(bbip-codegen src/main.cpp)
   target_link_libraries(bbip-codegen PRIVATE bbip_codegen bbip_warnings)
 endif()

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "bbip/blob/verify.hpp"
+#include "bbip/blob/writer.hpp"
 
 namespace bbip::codegen {
 namespace {
@@ -63,12 +64,8 @@ Generated generate(const std::vector<std::uint8_t>& bytes, const std::string& na
                    const std::string& source_label) {
   if (!is_identifier(name))
     throw std::runtime_error("codegen: '" + name + "' is not a C++ identifier");
-  blob::Dims dims;
-  blob::Status st = blob::peek_dims(bytes.data(), bytes.size(), &dims);
-  std::vector<float> ws(st == blob::Status::kOk ? blob::verify_workspace_floats(dims.observed) : 0);
   blob::ModelView v;
-  if (st == blob::Status::kOk)
-    st = blob::verify(bytes.data(), bytes.size(), nullptr, ws.data(), ws.size(), &v);
+  const blob::Status st = blob::verify_bytes(bytes, &v);
   if (st != blob::Status::kOk) {
     throw std::runtime_error(std::string("codegen: ") + source_label + ": " +
                              blob::status_name(st) + ": " + blob::status_message(st));

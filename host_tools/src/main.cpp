@@ -14,6 +14,7 @@
 #include <map>
 
 #include "bbip/blob/verify.hpp"
+#include "bbip/blob/writer.hpp"
 #include "bbip/codegen/codegen.hpp"
 #include "bbip/host/config.hpp"
 #include "bbip/host/dataset.hpp"
@@ -178,12 +179,9 @@ int run_inspect(const std::string& path) {
       }
     }
   }
-  std::vector<float> ws(st == b::Status::kOk ? b::verify_workspace_floats(dims.observed) : 0);
   b::ModelView view;
   b::Diagnostic diag;
-  if (st == b::Status::kOk) {
-    st = b::verify(bytes.data(), bytes.size(), nullptr, ws.data(), ws.size(), &view, &diag);
-  }
+  if (st == b::Status::kOk) st = b::verify_bytes(bytes, &view, &diag);
   if (st != b::Status::kOk) {
     std::printf("  verification FAILED: %s: %s", b::status_name(st), b::status_message(st));
     if (diag.tag != 0)

@@ -127,14 +127,8 @@ TrainedModel TrainedModel::from_view(const blob::ModelView& v) {
 }
 
 blob::ModelView verify_or_throw(const std::vector<std::uint8_t>& bytes, const std::string& what) {
-  blob::Dims dims;
-  blob::Status st = blob::peek_dims(bytes.data(), bytes.size(), &dims);
-  std::vector<float> ws;
-  if (st == blob::Status::kOk) ws.resize(blob::verify_workspace_floats(dims.observed));
   blob::ModelView view;
-  blob::Diagnostic diag;
-  if (st == blob::Status::kOk)
-    st = blob::verify(bytes.data(), bytes.size(), nullptr, ws.data(), ws.size(), &view, &diag);
+  const blob::Status st = blob::verify_bytes(bytes, &view);
   if (st != blob::Status::kOk) {
     throw std::runtime_error(what + ": " + blob::status_name(st) + ": " + blob::status_message(st));
   }

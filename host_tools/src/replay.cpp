@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "bbip/host/model.hpp"
 #include "bbip/host/replay_engine.hpp"
 #include "bbip/model/hug_default/model_dims.hpp"
 #include "bbip/model/hug_default_bip/model_dims.hpp"
@@ -47,16 +48,8 @@ std::vector<std::string> compiled_models() {
 
 std::unique_ptr<ReplayEngine> make_replay_engine(const std::vector<std::uint8_t>& blob,
                                                  const fw::FilterConfig& config) {
-  blob::Dims d;
-  blob::Status st = blob::peek_dims(blob.data(), blob.size(), &d);
-  std::vector<float> ws(st == blob::Status::kOk ? blob::verify_workspace_floats(d.observed) : 0);
-  blob::ModelView v;
-  if (st == blob::Status::kOk)
-    st = blob::verify(blob.data(), blob.size(), nullptr, ws.data(), ws.size(), &v);
-  if (st != blob::Status::kOk) {
-    throw std::runtime_error(std::string("model: ") + blob::status_name(st) + ": " +
-                             blob::status_message(st));
-  }
+  const blob::ModelView v = verify_or_throw(blob, "model");
+  const blob::Dims& d = v.dims;
   if (dims_match<model::hug_default::Dims>(d, v)) {
     return std::make_unique<FirmwareReplay<model::hug_default::Dims>>("hug_default", blob, config);
   }

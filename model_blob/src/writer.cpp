@@ -20,6 +20,14 @@ std::vector<std::uint8_t> bytes_of(const std::vector<T>& v) {
 
 }  // namespace
 
+Status verify_bytes(const std::vector<std::uint8_t>& bytes, ModelView* out, Diagnostic* diag) {
+  Dims dims;
+  const Status st = peek_dims(bytes.data(), bytes.size(), &dims);
+  if (st != Status::kOk) return st;
+  std::vector<float> ws(verify_workspace_floats(dims.observed));
+  return verify(bytes.data(), bytes.size(), nullptr, ws.data(), ws.size(), out, diag);
+}
+
 void Writer::add_f32(std::uint32_t t, std::uint32_t index, std::uint32_t rows, std::uint32_t cols,
                      const std::vector<float>& values, bool mandatory) {
   if (values.size() != static_cast<std::size_t>(rows) * cols) {

@@ -107,6 +107,11 @@ T cos_kernel(T r) {
   return T(1) + r2 * acc;
 }
 
+template <typename T>
+bool finite(T x) {
+  return x == x && x - x == T(0);
+}
+
 // x = k * pi/2 + r with |r| <= ~pi/4; returns k mod 4 in quadrant.
 template <typename T>
 T reduce_half_pi(T x, int& quadrant) {
@@ -123,10 +128,7 @@ T reduce_half_pi(T x, int& quadrant) {
 
 template <typename T>
 T sin(T x) {
-  if (!(x == x) || x == std::numeric_limits<T>::infinity() ||
-      x == -std::numeric_limits<T>::infinity()) {
-    return std::numeric_limits<T>::quiet_NaN();
-  }
+  if (!detail::finite(x)) return std::numeric_limits<T>::quiet_NaN();
   int q = 0;
   const T r = detail::reduce_half_pi(x, q);
   switch (q) {
@@ -143,10 +145,7 @@ T sin(T x) {
 
 template <typename T>
 T cos(T x) {
-  if (!(x == x) || x == std::numeric_limits<T>::infinity() ||
-      x == -std::numeric_limits<T>::infinity()) {
-    return std::numeric_limits<T>::quiet_NaN();
-  }
+  if (!detail::finite(x)) return std::numeric_limits<T>::quiet_NaN();
   int q = 0;
   const T r = detail::reduce_half_pi(x, q);
   switch (q) {

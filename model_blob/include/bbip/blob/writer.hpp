@@ -10,6 +10,11 @@
 
 namespace bbip::blob {
 
+// Host convenience: verifies `bytes` with a workspace sized from the header (no expectations
+// on the dimensions). The firmware calls verify() with its own static workspace instead.
+Status verify_bytes(const std::vector<std::uint8_t>& bytes, ModelView* out,
+                    Diagnostic* diag = nullptr);
+
 class Writer {
  public:
   void add_f32(std::uint32_t tag, std::uint32_t index, std::uint32_t rows, std::uint32_t cols,
