@@ -132,3 +132,10 @@ add_test(NAME cli.codegen
           $<TARGET_FILE:bbip> ${PROJECT_SOURCE_DIR}/codegen/models/hug_default.blob ${CMAKE_CURRENT_BINARY_DIR}/codegen_cli)
 set_tests_properties(cli.replay_unknown_dims golden.switching_replay models.default_blobs_reproduce cli.codegen
   PROPERTIES LABELS runtime)
+
+# The firmware library must not reference any allocator: nm over the default firmware filter,
+# the verifier and the model data (DESIGN.md section 5).
+add_test(NAME firmware.no_allocator_symbols
+  COMMAND sh -c "syms=$(nm -C \"$0\" \"$1\" \"$2\" | grep -E ' U (malloc|calloc|realloc|free|operator new|operator delete|__cxa_allocate_exception|__cxa_throw)'); if [ -n \"$syms\" ]; then echo \"allocator or exception symbols referenced:\"; echo \"$syms\"; exit 1; fi; nm -C \"$0\" | grep -q 'default_filter_tick' && echo 'no allocator or exception symbols in the firmware libraries'"
+          $<TARGET_FILE:bbip_firmware_default> $<TARGET_FILE:bbip_blob_verify> $<TARGET_FILE:bbip_model_hug_default>)
+set_tests_properties(firmware.no_allocator_symbols PROPERTIES LABELS runtime)
