@@ -99,113 +99,59 @@ const char* StringsView::at(std::uint32_t i) const {
   return "";
 }
 
+namespace {
+struct StatusText {
+  const char* name;
+  const char* message;
+};
+// In the order of Status.
+constexpr StatusText kStatusText[] = {
+    {"ok", "model verified"},
+    {"short_buffer", "buffer is shorter than the 64-byte header"},
+    {"bad_magic", "not a bbip model (bad magic)"},
+    {"unsupported_major_version", "unsupported major format version"},
+    {"header_crc_mismatch", "header CRC mismatch (corrupted header)"},
+    {"bad_header", "unsupported header size, scalar type or class count"},
+    {"size_mismatch",
+     "total size in the header differs from the buffer size (truncated or trailing bytes)"},
+    {"table_out_of_bounds", "section table out of bounds, misaligned or too long"},
+    {"table_crc_mismatch", "section table CRC mismatch (corrupted table)"},
+    {"section_out_of_bounds", "a section lies outside the blob"},
+    {"section_misaligned", "a section is not 16-byte aligned"},
+    {"section_overlap", "a section overlaps the header, the table or another section"},
+    {"section_wrong_size", "a section's size does not match its shape"},
+    {"section_crc_mismatch", "a section's CRC does not match its payload (corrupted data)"},
+    {"unknown_mandatory_section", "unknown mandatory section (model needs a newer firmware)"},
+    {"duplicate_section", "a section appears twice"},
+    {"missing_section", "a required section is missing"},
+    {"inconsistent_dims", "a section's shape disagrees with the model dimensions"},
+    {"dimension_mismatch", "model dimensions differ from the ones this firmware was built for"},
+    {"non_finite_value", "NaN or Inf in the model"},
+    {"invalid_value", "invalid value (negative variance, non-positive basis width or bad names)"},
+    {"priors_not_normalised", "class priors are negative or do not sum to 1"},
+    {"noise_not_positive_definite",
+     "measurement noise R is not symmetric positive definite, or process noise Q not "
+     "symmetric positive semidefinite"},
+    {"workspace_too_small", "verifier workspace too small for this model"},
+};
+static_assert(sizeof kStatusText / sizeof kStatusText[0] ==
+                  static_cast<std::size_t>(Status::kWorkspaceTooSmall) + 1,
+              "one text per status");
+
+const StatusText* text_of(Status s) {
+  const auto i = static_cast<std::size_t>(s);
+  return i < sizeof kStatusText / sizeof kStatusText[0] ? &kStatusText[i] : nullptr;
+}
+}  // namespace
+
 const char* status_name(Status s) {
-  switch (s) {
-    case Status::kOk:
-      return "ok";
-    case Status::kShortBuffer:
-      return "short_buffer";
-    case Status::kBadMagic:
-      return "bad_magic";
-    case Status::kUnsupportedMajor:
-      return "unsupported_major_version";
-    case Status::kHeaderCrcMismatch:
-      return "header_crc_mismatch";
-    case Status::kBadHeader:
-      return "bad_header";
-    case Status::kSizeMismatch:
-      return "size_mismatch";
-    case Status::kTableOutOfBounds:
-      return "table_out_of_bounds";
-    case Status::kTableCrcMismatch:
-      return "table_crc_mismatch";
-    case Status::kSectionOutOfBounds:
-      return "section_out_of_bounds";
-    case Status::kSectionMisaligned:
-      return "section_misaligned";
-    case Status::kSectionOverlap:
-      return "section_overlap";
-    case Status::kSectionWrongSize:
-      return "section_wrong_size";
-    case Status::kSectionCrcMismatch:
-      return "section_crc_mismatch";
-    case Status::kUnknownMandatorySection:
-      return "unknown_mandatory_section";
-    case Status::kDuplicateSection:
-      return "duplicate_section";
-    case Status::kMissingSection:
-      return "missing_section";
-    case Status::kInconsistentDims:
-      return "inconsistent_dims";
-    case Status::kDimensionMismatch:
-      return "dimension_mismatch";
-    case Status::kNonFiniteValue:
-      return "non_finite_value";
-    case Status::kInvalidValue:
-      return "invalid_value";
-    case Status::kPriorsNotNormalised:
-      return "priors_not_normalised";
-    case Status::kNoiseNotPositiveDefinite:
-      return "noise_not_positive_definite";
-    case Status::kWorkspaceTooSmall:
-      return "workspace_too_small";
-  }
-  return "unknown_status";
+  const StatusText* t = text_of(s);
+  return t != nullptr ? t->name : "unknown_status";
 }
 
 const char* status_message(Status s) {
-  switch (s) {
-    case Status::kOk:
-      return "model verified";
-    case Status::kShortBuffer:
-      return "buffer is shorter than the 64-byte header";
-    case Status::kBadMagic:
-      return "not a bbip model (bad magic)";
-    case Status::kUnsupportedMajor:
-      return "unsupported major format version";
-    case Status::kHeaderCrcMismatch:
-      return "header CRC mismatch (corrupted header)";
-    case Status::kBadHeader:
-      return "unsupported header size, scalar type or class count";
-    case Status::kSizeMismatch:
-      return "total size in the header differs from the buffer size (truncated or trailing bytes)";
-    case Status::kTableOutOfBounds:
-      return "section table out of bounds, misaligned or too long";
-    case Status::kTableCrcMismatch:
-      return "section table CRC mismatch (corrupted table)";
-    case Status::kSectionOutOfBounds:
-      return "a section lies outside the blob";
-    case Status::kSectionMisaligned:
-      return "a section is not 16-byte aligned";
-    case Status::kSectionOverlap:
-      return "a section overlaps the header, the table or another section";
-    case Status::kSectionWrongSize:
-      return "a section's size does not match its shape";
-    case Status::kSectionCrcMismatch:
-      return "a section's CRC does not match its payload (corrupted data)";
-    case Status::kUnknownMandatorySection:
-      return "unknown mandatory section (model needs a newer firmware)";
-    case Status::kDuplicateSection:
-      return "a section appears twice";
-    case Status::kMissingSection:
-      return "a required section is missing";
-    case Status::kInconsistentDims:
-      return "a section's shape disagrees with the model dimensions";
-    case Status::kDimensionMismatch:
-      return "model dimensions differ from the ones this firmware was built for";
-    case Status::kNonFiniteValue:
-      return "NaN or Inf in the model";
-    case Status::kInvalidValue:
-      return "invalid value (negative variance, non-positive basis width or bad names)";
-    case Status::kPriorsNotNormalised:
-      return "class priors are negative or do not sum to 1";
-    case Status::kNoiseNotPositiveDefinite:
-      return "measurement noise R is not symmetric positive definite, or process noise Q not "
-             "symmetric positive semidefinite";
-    case Status::kWorkspaceTooSmall:
-      return "verifier workspace too small for this model";
-  }
-  return "unknown status";
+  const StatusText* t = text_of(s);
+  return t != nullptr ? t->message : "unknown status";
 }
 
 Status peek_dims(const std::uint8_t* data, std::size_t size, Dims* out) {

@@ -380,6 +380,15 @@ TEST(Blob, WorkspaceTooSmall) {
   EXPECT_EQ(check(bytes, nullptr, nullptr, 3), b::Status::kWorkspaceTooSmall);
 }
 
+TEST(Blob, StatusTextsFollowTheEnumOrder) {
+  EXPECT_STREQ(b::status_name(b::Status::kOk), "ok");
+  EXPECT_STREQ(b::status_name(b::Status::kSizeMismatch), "size_mismatch");
+  EXPECT_STREQ(b::status_name(b::Status::kSectionCrcMismatch), "section_crc_mismatch");
+  EXPECT_STREQ(b::status_name(b::Status::kDimensionMismatch), "dimension_mismatch");
+  EXPECT_STREQ(b::status_name(b::Status::kWorkspaceTooSmall), "workspace_too_small");
+  EXPECT_STREQ(b::status_name(static_cast<b::Status>(200)), "unknown_status");
+}
+
 TEST(Blob, EveryStatusHasANameAndMessage) {
   for (int s = 0; s <= static_cast<int>(b::Status::kWorkspaceTooSmall); ++s) {
     EXPECT_STRNE(b::status_name(static_cast<b::Status>(s)), "unknown_status");

@@ -126,38 +126,38 @@ T reduce_half_pi(T x, int& quadrant) {
 
 }  // namespace detail
 
+namespace detail {
+// sin of k pi/2 + r by quadrant: sin r, cos r, -sin r, -cos r.
+template <typename T>
+T sin_by_quadrant(T r, int quadrant) {
+  switch (quadrant & 3) {
+    case 0:
+      return sin_kernel(r);
+    case 1:
+      return cos_kernel(r);
+    case 2:
+      return -sin_kernel(r);
+    default:
+      return -cos_kernel(r);
+  }
+}
+}  // namespace detail
+
 template <typename T>
 T sin(T x) {
   if (!detail::finite(x)) return std::numeric_limits<T>::quiet_NaN();
   int q = 0;
   const T r = detail::reduce_half_pi(x, q);
-  switch (q) {
-    case 0:
-      return detail::sin_kernel(r);
-    case 1:
-      return detail::cos_kernel(r);
-    case 2:
-      return -detail::sin_kernel(r);
-    default:
-      return -detail::cos_kernel(r);
-  }
+  return detail::sin_by_quadrant(r, q);
 }
 
+// cos x = sin(x + pi/2): the same reduced argument, one quadrant on.
 template <typename T>
 T cos(T x) {
   if (!detail::finite(x)) return std::numeric_limits<T>::quiet_NaN();
   int q = 0;
   const T r = detail::reduce_half_pi(x, q);
-  switch (q) {
-    case 0:
-      return detail::cos_kernel(r);
-    case 1:
-      return -detail::sin_kernel(r);
-    case 2:
-      return -detail::cos_kernel(r);
-    default:
-      return detail::sin_kernel(r);
-  }
+  return detail::sin_by_quadrant(r, q + 1);
 }
 
 template <typename T>
