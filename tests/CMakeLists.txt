@@ -122,6 +122,12 @@ add_test(NAME golden.switching_replay
   COMMAND sh -c "\"$0\" replay --model \"$1\" --demo \"$2.csv\" --out \"$3\" && cmp \"$2.replay.csv\" \"$3\""
           $<TARGET_FILE:bbip> ${PROJECT_SOURCE_DIR}/codegen/models/hug_default.blob ${_golden}
           ${CMAKE_CURRENT_BINARY_DIR}/golden_replay.csv)
+# Replaying a directory of symlinked demos writes beside the output, never through the links
+# (fs::relative resolved them once and overwrote the demos).
+add_test(NAME cli.replay_symlinked_demos
+  COMMAND sh -c "set -e; d=\"$3/replay_links\"; rm -rf \"$d\"; mkdir -p \"$d/in\"; cp \"$2.csv\" \"$d/demo.csv\"; ln -s \"$d/demo.csv\" \"$d/in/linked.csv\"; \"$0\" replay --model \"$1\" --demo \"$d/in\" --out \"$d/out\" >/dev/null; cmp \"$2.csv\" \"$d/demo.csv\"; test -f \"$d/out/linked.csv\""
+          $<TARGET_FILE:bbip> ${PROJECT_SOURCE_DIR}/codegen/models/hug_default.blob ${_golden}
+          ${CMAKE_CURRENT_BINARY_DIR})
 # The committed default models are what the documented commands make (bit for bit).
 add_test(NAME models.default_blobs_reproduce
   COMMAND sh -c "set -e; d=\"$1/regen\"; rm -rf \"$d\"; mkdir -p \"$d\"; cd \"$d\"; \"$0\" synth --out out/hug_default >/dev/null; \"$0\" train --data out/hug_default --out a.blob >/dev/null; \"$0\" train --data out/hug_default --out b.blob --single-class >/dev/null; cmp a.blob \"$2/hug_default.blob\"; cmp b.blob \"$2/hug_default_bip.blob\""
@@ -130,7 +136,7 @@ add_test(NAME models.default_blobs_reproduce
 add_test(NAME cli.codegen
   COMMAND sh -c "\"$0\" codegen \"$1\" --out \"$2\" --name hug && grep -q 'kMembersPerClass' \"$2/model_dims.hpp\" && grep -q 'alignas(16) const std::uint8_t kBlob' \"$2/model_data.cpp\""
           $<TARGET_FILE:bbip> ${PROJECT_SOURCE_DIR}/codegen/models/hug_default.blob ${CMAKE_CURRENT_BINARY_DIR}/codegen_cli)
-set_tests_properties(cli.replay_unknown_dims golden.switching_replay models.default_blobs_reproduce cli.codegen
+set_tests_properties(cli.replay_unknown_dims cli.replay_symlinked_demos golden.switching_replay models.default_blobs_reproduce cli.codegen
   PROPERTIES LABELS runtime)
 
 # The firmware library must not reference any allocator: nm over the default firmware filter,
@@ -139,3 +145,20 @@ add_test(NAME firmware.no_allocator_symbols
   COMMAND sh -c "syms=$(nm -C \"$0\" \"$1\" \"$2\" | grep -E ' U (malloc|calloc|realloc|free|operator new|operator delete|__cxa_allocate_exception|__cxa_throw)'); if [ -n \"$syms\" ]; then echo \"allocator or exception symbols referenced:\"; echo \"$syms\"; exit 1; fi; nm -C \"$0\" | grep -q 'default_filter_tick' && echo 'no allocator or exception symbols in the firmware libraries'"
           $<TARGET_FILE:bbip_firmware_default> $<TARGET_FILE:bbip_blob_verify> $<TARGET_FILE:bbip_model_hug_default>)
 set_tests_properties(firmware.no_allocator_symbols PROPERTIES LABELS runtime)
+
+# Evaluation (issue 5): the ProMP baseline, replay files, and `bbip eval` end to end on small
+# datasets. Both end-to-end runs train models whose dimensions are not compiled into bbip, so the
+# evaluator configures and builds a firmware replay for them (the path a user's own dataset takes).
+bbip_add_gtest(eval_test LABELS eval SOURCES eval/eval_test.cpp LIBS bbip_replay)
+set(_eval ${CMAKE_CURRENT_BINARY_DIR}/eval)
+# Other class and DoF counts: 3 classes, 4 observed + 2 controlled, a switching folder, no robot.
+add_test(NAME eval.other_dimensions
+  COMMAND sh -c "set -e; rm -rf \"$2\"; \"$1\" \"$2/ds\" 3 12 4 2 7 6; printf 'dataset:\\n  observed: [o0, o1, o2, o3]\\n  controlled: [c0, c1]\\nbasis: {count: 5, width: 0.03}\\nfilter: {measurement_noise_scale: 30.0}\\n' > \"$2/toy.yaml\"; \"$0\" eval --data \"$2/ds\" --config \"$2/toy.yaml\" --out \"$2/out\" --lstm-epochs 2; /usr/bin/python3 \"$3\" \"$2/out\" --methods B-BIP,BIP,ProMP,LSTM --sets non_switching,switching,k0_to_k1 --bbip-beats-bip switching"
+          $<TARGET_FILE:bbip> $<TARGET_FILE:make_toy_dataset> ${_eval}/other_dims
+          ${CMAKE_CURRENT_SOURCE_DIR}/eval/check_results.py)
+# The reduced evaluation of the hug benchmark: 2 people x 6 demos per class, 4 switching demos.
+add_test(NAME eval.reduced_hug
+  COMMAND sh -c "set -e; rm -rf \"$1\"; \"$0\" synth --out \"$1/ds\" --participants 3 --demos-per-class 6 --switching-demos 4 > /dev/null; \"$0\" eval --data \"$1/ds\" --out \"$1/out\" --lstm-epochs 2; /usr/bin/python3 \"$2\" \"$1/out\" --methods B-BIP,BIP,ProMP,LSTM --sets non_switching,switching,left_high_to_right_high,right_high_to_left_high --figures fig5_lag.png,fig6_switching.png"
+          $<TARGET_FILE:bbip> ${_eval}/reduced_hug ${CMAKE_CURRENT_SOURCE_DIR}/eval/check_results.py)
+set_tests_properties(eval.other_dimensions eval.reduced_hug PROPERTIES LABELS eval TIMEOUT 900
+  RUN_SERIAL TRUE)

@@ -1,5 +1,5 @@
 # bbip train split: validation demos are never trained on (bbip eval reuses this).
-model_id: 25a1a2cf
+model_id: 680258a3
 dataset: out/hug_default
 config: hug_default.yaml
 split_seed: 1

@@ -1,5 +1,5 @@
 # bbip train split: validation demos are never trained on (bbip eval reuses this).
-model_id: d3d89593
+model_id: 9e7b6fff
 dataset: out/hug_default
 config: hug_default.yaml
 split_seed: 1

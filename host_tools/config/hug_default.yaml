@@ -24,11 +24,12 @@ basis:
 filter:
   phase_prior_variance: 1.0e-4
   process_noise: 1.0e-7        # q of the phase/phase-velocity process noise, dt = one tick
-  # R = scale * mean squared basis-fit residual per observed DoF. The raw residual (a few mm)
-  # makes the filter trust one frame far more than the spread between people warrants; 30 was
-  # chosen for B-BIP on the non-switching validation split (scan over 1, 30, 100, 300, 1000;
-  # docs/runtime.md), never on the switching test demos.
-  measurement_noise_scale: 30.0
+  # R = scale * mean squared basis-fit residual per observed DoF. The raw residual (a few mm) is
+  # correlated over many frames, so taking it as independent per-frame noise makes the filter
+  # trust one frame far too much and collapse its phase. 300 was chosen on the non-switching
+  # validation split, for B-BIP and BIP alike (scan over 30, 100, 300, 1000; docs/results.md),
+  # never on the switching test demos.
+  measurement_noise_scale: 300.0
 
 training:
   ensemble_capacity: 0         # members per class; 0 = one per training demo

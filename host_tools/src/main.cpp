@@ -18,6 +18,7 @@
 #include "bbip/codegen/codegen.hpp"
 #include "bbip/host/config.hpp"
 #include "bbip/host/dataset.hpp"
+#include "bbip/host/eval.hpp"
 #include "bbip/host/model.hpp"
 #include "bbip/host/replay.hpp"
 #include "bbip/host/synth.hpp"
@@ -244,7 +245,12 @@ int run_replay(const ReplayArgs& a) {
   for (const auto& p : demos) {
     const auto table = read_csv(p);
     const ReplayResult r = engine->run(table);
-    const std::string out = dir ? (fs::path(a.out) / fs::relative(p, a.demo)).string() : a.out;
+    // lexically_relative, not fs::relative: the latter resolves symlinks, and a directory of
+    // symlinked demos would then map each output onto its own input.
+    const std::string out = dir ? (fs::path(a.out) / p.lexically_relative(a.demo)).string() : a.out;
+    if (fs::exists(out) && fs::equivalent(out, p)) {
+      throw std::runtime_error(out + ": output would overwrite its input demo");
+    }
     if (dir) fs::create_directories(fs::path(out).parent_path());
     write_replay_csv(out, *engine, r);
     const auto& last = r.rows.back();
@@ -328,10 +334,33 @@ int main(int argc, char** argv) {
   r->add_option("--lookahead", rp.filter.phase_lookahead_ticks,
                 "phase look-ahead in ticks (actuator latency)")
       ->capture_default_str();
-  r->add_option("--smoothing", rp.filter.class_smoothing, "class-probability smoothing a in [0, 1)")
+  r->add_option("--ensemble-evidence", rp.filter.ensemble_evidence_weight,
+                "weight of the sub-ensembles' predictive likelihood in the class posterior "
+                "(0 = the paper's LDA only)")
       ->capture_default_str()
-      ->check(CLI::Range(0.0f, 0.999f));
+      ->check(CLI::Range(0.0f, 10.0f));
   r->add_option("--seed", rp.filter.seed, "filter noise seed")->capture_default_str();
+
+  EvalOptions ev;
+  std::string ev_methods;
+  auto* ev_cmd = app.add_subcommand(
+      "eval", "the paper's Table II: B-BIP, BIP, ProMP and LSTM on validation and switching demos");
+  ev_cmd->add_option("--data", ev.data, "dataset directory")->required();
+  ev_cmd->add_option("--config", ev.config, "model config YAML (default: hug_default.yaml)");
+  ev_cmd->add_option("--out", ev.out, "output directory")->required();
+  ev_cmd->add_option(
+      "--test-dir", ev.test_dir,
+      "test dataset (class folders and switching/); default: the trainer's validation "
+      "split and <data>/switching");
+  ev_cmd->add_option("--methods", ev_methods,
+                     "comma-separated subset of B-BIP,BIP,ProMP,LSTM (default: all four) and "
+                     "B-BIP-paper (LDA-only class posterior)");
+  ev_cmd->add_option("--lstm-epochs", ev.lstm_epochs, "LSTM training epochs")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 10000));
+  ev_cmd->add_option("--seed", ev.seed, "LSTM seed")->capture_default_str();
+  bool ev_no_figures = false;
+  ev_cmd->add_flag("--no-figures", ev_no_figures, "skip the figures");
 
   CLI11_PARSE(app, argc, argv);
   try {
@@ -341,6 +370,16 @@ int main(int argc, char** argv) {
     if (*in) return run_inspect(inspect_path);
     if (*cg) return run_codegen(cg_blob, cg_out, cg_name);
     if (*r) return run_replay(rp);
+    if (*ev_cmd) {
+      std::size_t pos = 0;
+      while (!ev_methods.empty() && pos != std::string::npos) {
+        const std::size_t next = ev_methods.find(',', pos);
+        ev.methods.push_back(ev_methods.substr(pos, next == std::string::npos ? next : next - pos));
+        pos = next == std::string::npos ? next : next + 1;
+      }
+      ev.figures = !ev_no_figures;
+      return run_eval(ev);
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bbip: error: %s\n", e.what());
     return 1;

@@ -8,55 +8,30 @@
 #include "bbip/host/replay_engine.hpp"
 #include "bbip/model/hug_default/model_dims.hpp"
 #include "bbip/model/hug_default_bip/model_dims.hpp"
+#include "replay_models.hpp"
 
 namespace bbip::host {
-namespace {
-
-template <typename Dims>
-bool dims_match(const blob::Dims& d, const blob::ModelView& v) {
-  if (d.classes != static_cast<std::uint32_t>(Dims::kClasses) ||
-      d.observed != static_cast<std::uint32_t>(Dims::kObserved) ||
-      d.controlled != static_cast<std::uint32_t>(Dims::kControlled) ||
-      d.basis != static_cast<std::uint32_t>(Dims::kBasis) ||
-      d.lda_rank != static_cast<std::uint32_t>(Dims::kLdaRank) ||
-      d.members != static_cast<std::uint32_t>(Dims::kMembers)) {
-    return false;
-  }
-  for (int c = 0; c < Dims::kClasses; ++c) {
-    if (v.members_per_class[c] !=
-        static_cast<std::uint32_t>(Dims::kMembersPerClass[static_cast<std::size_t>(c)])) {
-      return false;
-    }
-  }
-  return true;
-}
-
-template <typename Dims>
-std::string describe(const char* name) {
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "%s (%d classes, %d members, %d+%d DoFs, %d basis)", name,
-                Dims::kClasses, Dims::kMembers, Dims::kObserved, Dims::kControlled, Dims::kBasis);
-  return buf;
-}
-
-}  // namespace
 
 std::vector<std::string> compiled_models() {
-  return {describe<model::hug_default::Dims>("hug_default"),
-          describe<model::hug_default_bip::Dims>("hug_default_bip")};
+  std::vector<std::string> out = {describe<model::hug_default::Dims>("hug_default"),
+                                  describe<model::hug_default_bip::Dims>("hug_default_bip")};
+  for (auto& m : extra_models())
+    out.push_back(std::move(m));
+  return out;
+}
+
+bool has_replay_engine(const std::vector<std::uint8_t>& blob) {
+  const blob::ModelView v = verify_or_throw(blob, "model");
+  return dims_match<model::hug_default::Dims>(v) || dims_match<model::hug_default_bip::Dims>(v) ||
+         make_extra_engine(blob, fw::FilterConfig{}) != nullptr;
 }
 
 std::unique_ptr<ReplayEngine> make_replay_engine(const std::vector<std::uint8_t>& blob,
                                                  const fw::FilterConfig& config) {
-  const blob::ModelView v = verify_or_throw(blob, "model");
-  const blob::Dims& d = v.dims;
-  if (dims_match<model::hug_default::Dims>(d, v)) {
-    return std::make_unique<FirmwareReplay<model::hug_default::Dims>>("hug_default", blob, config);
-  }
-  if (dims_match<model::hug_default_bip::Dims>(d, v)) {
-    return std::make_unique<FirmwareReplay<model::hug_default_bip::Dims>>("hug_default_bip", blob,
-                                                                          config);
-  }
+  if (auto e = try_engine<model::hug_default::Dims>("hug_default", blob, config)) return e;
+  if (auto e = try_engine<model::hug_default_bip::Dims>("hug_default_bip", blob, config)) return e;
+  if (auto e = make_extra_engine(blob, config)) return e;
+  const blob::Dims& d = verify_or_throw(blob, "model").dims;
   std::string list;
   for (const auto& m : compiled_models())
     list += "\n  " + m;
@@ -64,7 +39,8 @@ std::unique_ptr<ReplayEngine> make_replay_engine(const std::vector<std::uint8_t>
                            std::to_string(d.classes) + " classes, " + std::to_string(d.members) +
                            " members, " + std::to_string(d.observed) + "+" +
                            std::to_string(d.controlled) + " DoFs); compiled in:" + list +
-                           "\nbuild one with bbip_add_model() (codegen/BbipModel.cmake)");
+                           "\nbuild one with bbip_add_model() (codegen/BbipModel.cmake) or "
+                           "-DBBIP_EXTRA_MODELS=<blob> (bbip eval does this itself)");
 }
 
 void write_replay_csv(const std::string& path, const ReplayEngine& engine, const ReplayResult& r) {
@@ -97,6 +73,32 @@ void write_replay_csv(const std::string& path, const ReplayEngine& engine, const
     out << "," << static_cast<int>(row.status) << "\n";
   }
   if (!out) throw std::runtime_error(path + ": write failed");
+}
+
+ReplayResult read_replay_csv(const std::string& path, int controlled, int classes) {
+  const CsvTable t = read_csv(path);
+  const auto width = static_cast<Eigen::Index>(1 + controlled + 3 + classes + 1);
+  if (t.values.cols() != width) {
+    throw DataError(path, 1, 0,
+                    "a replay file for " + std::to_string(controlled) + " controlled DoFs and " +
+                        std::to_string(classes) + " classes has " + std::to_string(width) +
+                        " columns, this one " + std::to_string(t.values.cols()));
+  }
+  ReplayResult r;
+  for (Eigen::Index k = 0; k < t.values.rows(); ++k) {
+    ReplayRow row;
+    row.t = t.values(k, 0);
+    for (int j = 0; j < controlled; ++j)
+      row.controlled.push_back(t.values(k, 1 + j));
+    row.phase = t.values(k, 1 + controlled);
+    row.phase_velocity = t.values(k, 2 + controlled);
+    row.phase_spread = t.values(k, 3 + controlled);
+    for (int c = 0; c < classes; ++c)
+      row.class_probability.push_back(t.values(k, 4 + controlled + c));
+    row.status = static_cast<fw::TickStatus>(static_cast<int>(t.values(k, width - 1)));
+    r.rows.push_back(std::move(row));
+  }
+  return r;
 }
 
 }  // namespace bbip::host

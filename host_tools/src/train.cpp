@@ -95,7 +95,7 @@ double t_two_sided_tail(double x, double nu) {
 }
 
 std::string relative_to(const std::filesystem::path& p, const std::filesystem::path& root) {
-  return std::filesystem::relative(p, root).generic_string();
+  return p.lexically_relative(root).generic_string();  // no symlink resolution
 }
 
 }  // namespace

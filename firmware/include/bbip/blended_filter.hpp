@@ -10,8 +10,9 @@
 //     `max_abs_observation` is rejected (predict-only, counted), never written into the state;
 //  2. predict every member of every class (also the unlikely ones): phase += phase velocity,
 //     process noise from the seeded generator, phase clipped to [0, 1];
-//  3. class posterior of the current observation by the model's reduced-rank LDA, optionally
-//     smoothed over time (FilterConfig::class_smoothing);
+//  3. per class, the predicted observations, the innovation covariance S and the predictive
+//     likelihood of the frame; the class posterior of the frame from the model's reduced-rank LDA
+//     (the paper) and, weighted by FilterConfig::ensemble_evidence_weight, those likelihoods;
 //  4. per class, a stochastic EnKF update of that sub-ensemble with the gain scaled by the class
 //     probability: x_j += p_c K_c (y + e_j - h(x_j)), e_j ~ N(0, R), K_c from the sub-ensemble;
 //     then phase clipped to [0, 1] and phase velocity to [0, 3 x the class's mean];
@@ -71,8 +72,11 @@ struct FilterLayout {
 struct FilterConfig {
   std::uint64_t seed = 1;              // process and measurement noise stream
   float phase_lookahead_ticks = 0.0f;  // predict the response this many ticks ahead
-  float class_smoothing = 0.0f;        // p <- a p_prev + (1 - a) p_lda; 0 = per-frame (paper)
-  float max_abs_observation = 10.0f;   // |y| beyond this (m) is physically impossible: rejected
+  // Class evidence of one frame: the model's LDA (the paper) plus this weight times the
+  // predictive log-likelihood of the frame under each sub-ensemble, N(y; mean h, S). 0 = the
+  // paper's LDA-only posterior; 1 (default) measured best (docs/results.md).
+  float ensemble_evidence_weight = 1.0f;
+  float max_abs_observation = 10.0f;  // |y| beyond this (m) is physically impossible: rejected
 };
 
 enum class TickStatus : std::uint8_t {
@@ -202,8 +206,10 @@ class BlendedFilter {
     }
     predict();
     if (status == TickStatus::kUpdated) {
-      class_posterior(observation);
       bool ok = true;
+      for (int c = 0; c < kC && ok; ++c)
+        ok = innovation(c, observation);
+      if (ok) class_posterior(observation);
       for (int c = 0; c < kC && ok; ++c)
         ok = update_class(c, observation);
       if (!ok) status = fault();
@@ -289,13 +295,18 @@ class BlendedFilter {
       z[k] = acc;
     }
     Scalar logit[kC];
-    Scalar top = Scalar(0);
     for (int c = 0; c < kC; ++c) {
       Scalar acc = lda_b0_[c];
       for (int k = 0; k < kK; ++k)
         acc += lda_b_[c][k] * z[k];
       logit[c] = acc;
-      top = (c == 0 || acc > top) ? acc : top;
+    }
+    // log p(c | y) = LDA logit + w log N(y; hmean_c, S_c) + const, normalised by a softmax.
+    const Scalar w = static_cast<Scalar>(config_.ensemble_evidence_weight);
+    Scalar top = Scalar(0);
+    for (int c = 0; c < kC; ++c) {
+      logit[c] += w * loglik_[c];
+      top = (c == 0 || logit[c] > top) ? logit[c] : top;
     }
     Scalar sum = Scalar(0);
     Scalar p[kC];
@@ -303,25 +314,21 @@ class BlendedFilter {
       p[c] = detmath::exp(logit[c] - top);
       sum += p[c];
     }
-    const Scalar a = static_cast<Scalar>(config_.class_smoothing);
-    Scalar norm = Scalar(0);
-    for (int c = 0; c < kC; ++c) {
-      prob_[c] = a * prob_[c] + (Scalar(1) - a) * (p[c] / sum);
-      norm += prob_[c];
-    }
     for (int c = 0; c < kC; ++c)
-      prob_[c] /= norm;
+      prob_[c] = p[c] / sum;
   }
 
-  // The EnKF update of class c's sub-ensemble, scaled by its probability. Returns false when a
-  // non-finite number appears (then nothing has been written into the state).
-  bool update_class(int c, const Scalar* y) {
+  // Class c's predicted observations (HA, member-major, rows offset(c)..), their mean, the
+  // Cholesky factor of the innovation covariance S = HA^T HA / (n - 1) + R, and the predictive
+  // log-likelihood of y under N(hmean, S). False when the numbers are broken.
+  bool innovation(int c, const Scalar* y) {
     const int off = offset(c);
     const int n = members(c);
     const Scalar inv_n1 = Scalar(1) / static_cast<Scalar>(n - 1);
     const Scalar inv_n = Scalar(1) / static_cast<Scalar>(n);
-    // Predicted observation of every member: h_j = Phi(phase_j)^T w_j (observed DoFs).
-    Scalar hmean[kDo] = {};
+    Scalar* hmean = hmean_[c];
+    for (int o = 0; o < kDo; ++o)
+      hmean[o] = Scalar(0);
     for (int j = 0; j < n; ++j) {
       const Scalar* x = X_[off + j];
       Scalar phi[kB];
@@ -331,12 +338,57 @@ class BlendedFilter {
         Scalar acc = Scalar(0);
         for (int b = 0; b < kB; ++b)
           acc += phi[b] * w[b];
-        H_[j][o] = acc;
+        H_[off + j][o] = acc;
         hmean[o] += acc;
       }
     }
     for (int o = 0; o < kDo; ++o)
       hmean[o] *= inv_n;
+    for (int j = 0; j < n; ++j) {
+      for (int o = 0; o < kDo; ++o)
+        H_[off + j][o] -= hmean[o];  // HA
+    }
+    Scalar Sm[kDo][kDo];
+    for (int a = 0; a < kDo; ++a) {
+      for (int b = 0; b <= a; ++b) {
+        Scalar acc = Scalar(0);
+        for (int j = 0; j < n; ++j)
+          acc += H_[off + j][a] * H_[off + j][b];
+        Sm[a][b] = acc * inv_n1 + R_[a][b];
+        Sm[b][a] = Sm[a][b];
+      }
+    }
+    cholesky(Sm, Ls_[c]);
+    Scalar log_det = Scalar(0);
+    for (int o = 0; o < kDo; ++o) {
+      // S >= R > 0 in exact arithmetic; a zero pivot means the numbers are broken.
+      if (!(Ls_[c][o][o] > Scalar(0)) || !finite(Ls_[c][o][o])) return false;
+      log_det += detmath::log(Ls_[c][o][o]);
+    }
+    // -1/2 |L^-1 (y - hmean)|^2 - log det L (the 2 pi term is the same for every class).
+    Scalar u[kDo];
+    Scalar quad = Scalar(0);
+    for (int o = 0; o < kDo; ++o) {
+      Scalar acc = y[o] - hmean[o];
+      for (int m = 0; m < o; ++m)
+        acc -= Ls_[c][o][m] * u[m];
+      u[o] = acc / Ls_[c][o][o];
+      quad += u[o] * u[o];
+    }
+    loglik_[c] = Scalar(-0.5) * quad - log_det;
+    return finite(loglik_[c]);
+  }
+
+  // The EnKF update of class c's sub-ensemble, scaled by its class probability (innovation()
+  // has run). Returns false when a non-finite number appears (then nothing has been written
+  // into the state).
+  bool update_class(int c, const Scalar* y) {
+    const int off = offset(c);
+    const int n = members(c);
+    const Scalar inv_n1 = Scalar(1) / static_cast<Scalar>(n - 1);
+    const Scalar inv_n = Scalar(1) / static_cast<Scalar>(n);
+    const Scalar* hmean = hmean_[c];
+    const Scalar(&Ls)[kDo][kDo] = Ls_[c];
     for (int s = 0; s < kS; ++s)
       xmean_[s] = Scalar(0);
     for (int j = 0; j < n; ++j) {
@@ -347,27 +399,6 @@ class BlendedFilter {
     }
     for (int s = 0; s < kS; ++s)
       xmean_[s] *= inv_n;
-    for (int j = 0; j < n; ++j) {
-      for (int o = 0; o < kDo; ++o)
-        H_[j][o] -= hmean[o];  // HA
-    }
-    // Innovation covariance S = HA^T HA / (n - 1) + R, and its Cholesky factor.
-    Scalar Sm[kDo][kDo];
-    for (int a = 0; a < kDo; ++a) {
-      for (int b = 0; b <= a; ++b) {
-        Scalar acc = Scalar(0);
-        for (int j = 0; j < n; ++j)
-          acc += H_[j][a] * H_[j][b];
-        Sm[a][b] = acc * inv_n1 + R_[a][b];
-        Sm[b][a] = Sm[a][b];
-      }
-    }
-    Scalar Ls[kDo][kDo];
-    cholesky(Sm, Ls);
-    for (int o = 0; o < kDo; ++o) {
-      // S >= R > 0 in exact arithmetic; a zero pivot means the numbers are broken.
-      if (!(Ls[o][o] > Scalar(0)) || !finite(Ls[o][o])) return false;
-    }
     // Cross-covariance P[o][s] = sum_j HA[j][o] (x_j[s] - xmean[s]) / (n - 1), member-major.
     for (int o = 0; o < kDo; ++o) {
       for (int s = 0; s < kS; ++s)
@@ -382,7 +413,7 @@ class BlendedFilter {
       for (int s = 0; s < kS; ++s)
         dx[s] = x[s] - xm[s];
       for (int o = 0; o < kDo; ++o) {
-        const Scalar h = H_[j][o];
+        const Scalar h = H_[off + j][o];
         Scalar* __restrict p = P_[o];
         for (int s = 0; s < kS; ++s)
           p[s] += h * dx[s];
@@ -400,7 +431,7 @@ class BlendedFilter {
         Scalar pert = Scalar(0);
         for (int m = 0; m <= o; ++m)
           pert += Lr_[o][m] * e[m];
-        v[o] = y[o] + pert - (H_[j][o] + hmean[o]);
+        v[o] = y[o] + pert - (H_[off + j][o] + hmean[o]);
       }
       // Solve S g = v with S = Ls Ls^T.
       for (int o = 0; o < kDo; ++o) {
@@ -496,7 +527,10 @@ class BlendedFilter {
 
   // State and workspace (member-major).
   Scalar X_[kE][kS];
-  Scalar H_[kEmax][kDo];
+  Scalar H_[kE][kDo];
+  Scalar hmean_[kC][kDo];
+  Scalar Ls_[kC][kDo][kDo];
+  Scalar loglik_[kC];
   Scalar G_[kEmax][kDo];
   Scalar P_[kDo][kS];
   Scalar xmean_[kS];

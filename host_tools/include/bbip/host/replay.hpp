@@ -44,7 +44,11 @@ class ReplayEngine {
 // compiled into this binary with bbip_add_model). Throws with the verifier's status if none fits.
 std::unique_ptr<ReplayEngine> make_replay_engine(const std::vector<std::uint8_t>& blob,
                                                  const fw::FilterConfig& config);
-std::vector<std::string> compiled_models();  // "name (C classes, E members, Do+Dc DoFs)"
+std::vector<std::string> compiled_models();
+// Whether make_replay_engine() would find a firmware build for this blob.
+bool has_replay_engine(const std::vector<std::uint8_t>& blob);
+// Reads a file written by write_replay_csv back (controlled, phase, class probabilities, status).
+ReplayResult read_replay_csv(const std::string& path, int controlled, int classes);  // "name (C classes, E members, Do+Dc DoFs)"
 
 void write_replay_csv(const std::string& path, const ReplayEngine& engine, const ReplayResult& r);
 

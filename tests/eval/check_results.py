@@ -1,0 +1,55 @@
+#!/usr/bin/python3
+"""Checks a `bbip eval` output directory: results.json has the schema of issue 5
+({"methods": {name: {test set: {"mse", "se", "n"}}}}) with finite numbers for every requested
+method and set, results.md holds the table, and the requested figures are PNG files."""
+import argparse
+import json
+import math
+import os
+import sys
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("out")
+    ap.add_argument("--methods", required=True)
+    ap.add_argument("--sets", required=True)
+    ap.add_argument("--figures", default="")
+    ap.add_argument("--bbip-beats-bip", default="", help="a set where B-BIP's MSE must be lower")
+    a = ap.parse_args()
+    errors = []
+    r = json.load(open(os.path.join(a.out, "results.json")))
+    for m in a.methods.split(","):
+        if m not in r.get("methods", {}):
+            errors.append(f"method {m} missing")
+            continue
+        for s in a.sets.split(","):
+            e = r["methods"][m].get(s)
+            if e is None:
+                errors.append(f"{m}: test set {s} missing")
+                continue
+            if set(e) != {"mse", "se", "n"}:
+                errors.append(f"{m}/{s}: keys {sorted(e)}")
+            elif not (e["n"] > 0 and math.isfinite(e["mse"]) and e["mse"] >= 0):
+                errors.append(f"{m}/{s}: {e}")
+    md = open(os.path.join(a.out, "results.md")).read()
+    for m in a.methods.split(","):
+        if f"| {m} |" not in md:
+            errors.append(f"results.md has no row for {m}")
+    for f in filter(None, a.figures.split(",")):
+        p = os.path.join(a.out, f)
+        if not os.path.exists(p) or open(p, "rb").read(8) != b"\x89PNG\r\n\x1a\n":
+            errors.append(f"{f}: not a PNG")
+    if a.bbip_beats_bip:
+        s = a.bbip_beats_bip
+        b, p = r["methods"]["B-BIP"][s]["mse"], r["methods"]["BIP"][s]["mse"]
+        if not b < p:
+            errors.append(f"{s}: B-BIP {b} is not below BIP {p}")
+    if errors:
+        print("\n".join(errors))
+        sys.exit(1)
+    print(f"{a.out}: results.json and results.md complete")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,132 @@
+// The evaluator's parts: the ProMP baseline, the replay file round trip, and the firmware build
+// path for models whose dimensions are not compiled in.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "../tools/toy_dataset.hpp"
+#include "bbip/host/config.hpp"
+#include "bbip/host/dataset.hpp"
+#include "bbip/host/promp.hpp"
+#include "bbip/host/replay.hpp"
+#include "bbip/host/train.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace bbip::host;
+
+fs::path scratch(const std::string& name) {
+  const fs::path p =
+      fs::temp_directory_path() / ("bbip_eval_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+struct Toy {
+  Dataset data;
+  std::vector<const Demo*> demos;
+  PrompSettings settings;
+};
+
+Toy toy(const fs::path& dir, int classes) {
+  bbip::test::write_toy_dataset(dir / "ds", classes, 10, 2, 3, 5);
+  Toy t;
+  t.data = read_dataset(dir / "ds", {{"o0", "o1"}, {"c0", "c1", "c2"}});
+  for (const auto& d : t.data.demos)
+    t.demos.push_back(&d);
+  t.settings.basis_centres = default_basis_centres(5);
+  t.settings.basis_width = 0.03;
+  t.settings.measurement_noise = Eigen::VectorXd::Constant(2, 1e-4 * 30);
+  return t;
+}
+
+double mse(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return (a - b).array().square().mean();
+}
+
+// Predictions are causal: the prediction at frame k is the same when the demo ends at k.
+TEST(Promp, PredictionsUseOnlyPastFrames) {
+  const Toy t = toy(scratch("causal"), 2);
+  const PrompModel promp(t.demos, t.settings);
+  const Demo& d = *t.demos[3];
+  const Eigen::MatrixXd full = promp.predict(d);
+  for (const Eigen::Index k : {Eigen::Index(0), Eigen::Index(20), d.t.size() / 2}) {
+    Demo cut = d;
+    cut.t = d.t.head(k + 1);
+    cut.observed = d.observed.topRows(k + 1);
+    cut.controlled = d.controlled.topRows(k + 1);
+    const Eigen::MatrixXd part = promp.predict(cut);
+    EXPECT_EQ(part.row(k), full.row(k)) << "frame " << k;
+  }
+}
+
+// On one smooth class, conditioning on the observations predicts the response far better than
+// the prior mean does, and better as more of the demo is seen.
+TEST(Promp, ConditioningBeatsThePriorMean) {
+  const Toy t = toy(scratch("cond"), 1);
+  std::vector<const Demo*> train(t.demos.begin(), t.demos.end() - 2);
+  const PrompModel promp(train, t.settings);
+  const Demo& d = *t.demos.back();
+  const Eigen::MatrixXd p = promp.predict(d);
+  EXPECT_LT(mse(p, d.controlled), 2e-3);
+  // The toy's controlled DoFs are the same curves as the observed, shifted: with the phase
+  // right, the error late in the demo is near the noise (0.01^2).
+  const Eigen::Index n = d.t.size() / 4;
+  EXPECT_LT(mse(p.bottomRows(n), d.controlled.bottomRows(n)), 5e-4);
+}
+
+TEST(Promp, RejectsBadInput) {
+  const Toy t = toy(scratch("bad"), 1);
+  EXPECT_THROW(PrompModel({t.demos[0]}, t.settings), std::runtime_error);
+  PrompSettings s = t.settings;
+  s.measurement_noise = Eigen::VectorXd::Ones(3);
+  EXPECT_THROW(PrompModel(t.demos, s), std::runtime_error);
+  const PrompModel promp(t.demos, t.settings);
+  Demo d = *t.demos[0];
+  d.observed = Eigen::MatrixXd::Zero(d.t.size(), 3);
+  EXPECT_THROW(promp.predict(d), std::runtime_error);
+}
+
+// A replay file read back gives the same numbers as the replay that wrote it.
+TEST(ReplayCsv, RoundTrip) {
+  const fs::path dir = scratch("roundtrip");
+  const auto blob = read_file_bytes(BBIP_SOURCE_DIR "/codegen/models/hug_default.blob");
+  const auto engine = make_replay_engine(blob, bbip::fw::FilterConfig{});
+  const CsvTable demo =
+      read_csv(BBIP_SOURCE_DIR "/tests/golden/left_high_to_right_high_s01_d01.csv");
+  const ReplayResult r = engine->run(demo);
+  write_replay_csv((dir / "r.csv").string(), *engine, r);
+  const ReplayResult back = read_replay_csv((dir / "r.csv").string(), 14, 3);
+  ASSERT_EQ(back.rows.size(), r.rows.size());
+  for (std::size_t k = 0; k < r.rows.size(); ++k) {
+    for (std::size_t j = 0; j < 14; ++j) {
+      ASSERT_EQ(static_cast<float>(back.rows[k].controlled[j]),
+                static_cast<float>(r.rows[k].controlled[j]));
+    }
+    for (std::size_t c = 0; c < 3; ++c) {
+      ASSERT_EQ(static_cast<float>(back.rows[k].class_probability[c]),
+                static_cast<float>(r.rows[k].class_probability[c]));
+    }
+    ASSERT_EQ(back.rows[k].status, r.rows[k].status);
+  }
+  EXPECT_THROW(read_replay_csv((dir / "r.csv").string(), 13, 3), DataError);
+}
+
+TEST(ReplayEngine, KnowsWhichDimensionsAreCompiledIn) {
+  EXPECT_TRUE(
+      has_replay_engine(read_file_bytes(BBIP_SOURCE_DIR "/codegen/models/hug_default.blob")));
+  const fs::path dir = scratch("dims");
+  const Toy t = toy(dir, 2);
+  Config cfg;
+  cfg.columns = {{"o0", "o1"}, {"c0", "c1", "c2"}};
+  cfg.train.basis_count = 5;
+  cfg.train.basis_width = 0.03;
+  TrainReport rep;
+  const auto model = train(t.data, cfg, {}, &rep);
+  EXPECT_FALSE(has_replay_engine(model.to_blob()));
+}
+
+}  // namespace
