@@ -3,10 +3,10 @@
 // metrics, significance tests and figures come from host_tools/scripts/eval_report.py.
 #include "bbip/host/eval.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -44,14 +44,14 @@ Eigen::MatrixXd frame_predictions(const ReplayResult& r, const Demo& d, Eigen::M
   const auto dc = static_cast<Eigen::Index>(r.rows.front().controlled.size());
   const auto nc = static_cast<Eigen::Index>(r.rows.front().class_probability.size());
   Eigen::MatrixXd out(T, dc);
-  if (probs) probs->resize(T, nc);
+  if (probs != nullptr) probs->resize(T, nc);
   for (Eigen::Index f = 0; f < T; ++f) {
     auto k = static_cast<long>(std::lround((d.t(f) - d.t(0)) * 120.0));
     k = std::clamp<long>(k, 0, static_cast<long>(r.rows.size()) - 1);
     const auto& row = r.rows[static_cast<std::size_t>(k)];
     for (Eigen::Index j = 0; j < dc; ++j)
       out(f, j) = row.controlled[static_cast<std::size_t>(j)];
-    if (probs) {
+    if (probs != nullptr) {
       for (Eigen::Index c = 0; c < nc; ++c)
         (*probs)(f, c) = row.class_probability[static_cast<std::size_t>(c)];
     }
@@ -92,7 +92,7 @@ double tip_z(const ChainDescription& chain, const Eigen::VectorXd& q) {
 std::string join(const std::vector<std::string>& v, const char* sep) {
   std::string s;
   for (std::size_t i = 0; i < v.size(); ++i)
-    s += (i ? sep : "") + v[i];
+    s += (i > 0 ? sep : "") + v[i];
   return s;
 }
 
@@ -178,7 +178,7 @@ int run_eval(const EvalOptions& opt) {
   std::vector<std::string> methods = opt.methods;
   if (methods.empty()) methods = {"B-BIP", "BIP", "ProMP", "LSTM"};
   for (const auto& m : methods) {
-    if (!known.count(m)) throw std::runtime_error("eval: unknown method '" + m + "'");
+    if (known.count(m) == 0) throw std::runtime_error("eval: unknown method '" + m + "'");
   }
   fs::create_directories(opt.out);
   std::printf("bbip eval: reading %s\n", opt.data.string().c_str());
@@ -331,11 +331,12 @@ int run_eval(const EvalOptions& opt) {
         for (Eigen::Index b = 0; b < 10; ++b) {
           const Eigen::Index lo = b * T / 10, hi = std::max((b + 1) * T / 10, lo + 1);
           const Eigen::Index n = std::min(hi, T) - lo;
-          std::snprintf(buf, sizeof buf, "%s%.6g", b ? ";" : "", per_frame.segment(lo, n).mean());
+          std::snprintf(buf, sizeof buf, "%s%.6g", b > 0 ? ";" : "",
+                        per_frame.segment(lo, n).mean());
           f << buf;
           if (p_true) {
             const auto c = static_cast<Eigen::Index>(it - bbip_model.class_names.begin());
-            std::snprintf(buf, sizeof buf, "%s%.4f", b ? ";" : "",
+            std::snprintf(buf, sizeof buf, "%s%.4f", b > 0 ? ";" : "",
                           bbip_probs[i].col(c).segment(lo, n).mean());
             pt += buf;
           }
@@ -380,7 +381,7 @@ int run_eval(const EvalOptions& opt) {
       for (std::size_t c = 0; c < robot.chains.size(); ++c)
         f << "," << m << ":ee_z:" << robot.chains[c].tip;
     }
-    if (pred.count("B-BIP")) {
+    if (pred.count("B-BIP") > 0) {
       for (const auto& n : bbip_model.class_names)
         f << ",p:" << n;
     }
@@ -414,7 +415,7 @@ int run_eval(const EvalOptions& opt) {
           put(pred[m][i](k, o));
         ee(pred[m][i].row(k));
       }
-      if (pred.count("B-BIP")) {
+      if (pred.count("B-BIP") > 0) {
         for (Eigen::Index c = 0; c < bbip_probs[i].cols(); ++c)
           put(bbip_probs[i](k, c));
       }

@@ -77,7 +77,7 @@ void write_replay_csv(const std::string& path, const ReplayEngine& engine, const
 
 ReplayResult read_replay_csv(const std::string& path, int controlled, int classes) {
   const CsvTable t = read_csv(path);
-  const auto width = static_cast<Eigen::Index>(1 + controlled + 3 + classes + 1);
+  const Eigen::Index width = Eigen::Index{5} + controlled + classes;  // t, Dc, 3 phase, C, status
   if (t.values.cols() != width) {
     throw DataError(path, 1, 0,
                     "a replay file for " + std::to_string(controlled) + " controlled DoFs and " +

@@ -18,8 +18,7 @@ namespace fs = std::filesystem;
 using namespace bbip::host;
 
 fs::path scratch(const std::string& name) {
-  const fs::path p =
-      fs::temp_directory_path() / ("bbip_eval_" + name + "_" + std::to_string(::getpid()));
+  fs::path p = fs::temp_directory_path() / ("bbip_eval_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(p);
   fs::create_directories(p);
   return p;
