@@ -233,6 +233,13 @@ int run_eval(const EvalOptions& opt) {
   std::map<std::string, std::vector<Eigen::MatrixXd>> pred;
   std::vector<Eigen::MatrixXd> bbip_probs(tests.size());
   fs::path replay_bin;
+  const auto progress = [&tests](const std::string& m, std::size_t i, Clock::time_point since) {
+    if ((i + 1) % 25 == 0 || i + 1 == tests.size()) {
+      std::printf("  %-5s %zu/%zu demos (%.0f s)\n", m.c_str(), i + 1, tests.size(),
+                  seconds_since(since));
+      std::fflush(stdout);
+    }
+  };
   for (const auto& m : methods) {
     const auto tm = Clock::now();
     auto& out = pred[m];
@@ -243,8 +250,10 @@ int run_eval(const EvalOptions& opt) {
       const TrainedModel& model = multi ? bbip_model : bip_model;
       fw::FilterConfig fc;
       if (m == "B-BIP-paper") fc.ensemble_evidence_weight = 0.0f;
+      // In this process when the dimensions are compiled in, else by a firmware build for them.
+      const auto engine = find_replay_engine(b, fc);
       std::vector<ReplayResult> sub;
-      if (!has_replay_engine(b)) {
+      if (!engine) {
         if (replay_bin.empty()) {
           replay_bin = build_firmware_replay(opt.out, {models / "bbip.blob", models / "bip.blob"});
         }
@@ -252,15 +261,10 @@ int run_eval(const EvalOptions& opt) {
                                    opt.out / ("replay_" + m), model.controlled(), model.classes(),
                                    fc.ensemble_evidence_weight);
       }
-      const auto engine = sub.empty() ? make_replay_engine(b, fc) : nullptr;
       for (std::size_t i = 0; i < tests.size(); ++i) {
-        const ReplayResult r = sub.empty() ? engine->run(read_csv(tests[i].demo->path)) : sub[i];
+        const ReplayResult r = engine ? engine->run(read_csv(tests[i].demo->path)) : sub[i];
         out[i] = frame_predictions(r, *tests[i].demo, m == "B-BIP" ? &bbip_probs[i] : nullptr);
-        if ((i + 1) % 25 == 0 || i + 1 == tests.size()) {
-          std::printf("  %-5s %zu/%zu demos (%.0f s)\n", m.c_str(), i + 1, tests.size(),
-                      seconds_since(tm));
-          std::fflush(stdout);
-        }
+        progress(m, i, tm);
       }
     } else if (m == "ProMP") {
       PrompSettings ps;
@@ -271,11 +275,7 @@ int run_eval(const EvalOptions& opt) {
       const PrompModel promp(training, ps);
       for (std::size_t i = 0; i < tests.size(); ++i) {
         out[i] = promp.predict(*tests[i].demo);
-        if ((i + 1) % 25 == 0 || i + 1 == tests.size()) {
-          std::printf("  %-5s %zu/%zu demos (%.0f s)\n", m.c_str(), i + 1, tests.size(),
-                      seconds_since(tm));
-          std::fflush(stdout);
-        }
+        progress(m, i, tm);
       }
     } else {  // LSTM, by PyTorch
       const fs::path dir = opt.out / "lstm";
@@ -461,11 +461,12 @@ int run_eval(const EvalOptions& opt) {
       for (const auto& z : zs)
         sd += (z - mu).cwiseAbs2();
       sd = (sd / static_cast<double>(zs.size())).cwiseSqrt();
-      for (const char* kind : {"class_mean", "class_sd"}) {
+      const std::pair<const char*, const Eigen::VectorXd*> rows[] = {{"class_mean", &mu},
+                                                                     {"class_sd", &sd}};
+      for (const auto& [kind, v] : rows) {
         f << kind << "," << bbip_model.class_names[c];
-        const Eigen::VectorXd& v = kind[6] == 'm' ? mu : sd;
-        for (Eigen::Index k = 0; k < v.size(); ++k) {
-          std::snprintf(buf, sizeof buf, ",%.9g", v(k));
+        for (Eigen::Index k = 0; k < v->size(); ++k) {
+          std::snprintf(buf, sizeof buf, ",%.9g", (*v)(k));
           f << buf;
         }
         f << "\n";

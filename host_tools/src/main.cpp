@@ -342,7 +342,6 @@ int main(int argc, char** argv) {
   r->add_option("--seed", rp.filter.seed, "filter noise seed")->capture_default_str();
 
   EvalOptions ev;
-  std::string ev_methods;
   auto* ev_cmd = app.add_subcommand(
       "eval", "the paper's Table II: B-BIP, BIP, ProMP and LSTM on validation and switching demos");
   ev_cmd->add_option("--data", ev.data, "dataset directory")->required();
@@ -352,9 +351,11 @@ int main(int argc, char** argv) {
       "--test-dir", ev.test_dir,
       "test dataset (class folders and switching/); default: the trainer's validation "
       "split and <data>/switching");
-  ev_cmd->add_option("--methods", ev_methods,
-                     "comma-separated subset of B-BIP,BIP,ProMP,LSTM (default: all four) and "
-                     "B-BIP-paper (LDA-only class posterior)");
+  ev_cmd
+      ->add_option("--methods", ev.methods,
+                   "comma-separated subset of B-BIP,BIP,ProMP,LSTM (default: all four) and "
+                   "B-BIP-paper (LDA-only class posterior)")
+      ->delimiter(',');
   ev_cmd->add_option("--lstm-epochs", ev.lstm_epochs, "LSTM training epochs")
       ->capture_default_str()
       ->check(CLI::Range(1, 10000));
@@ -371,12 +372,6 @@ int main(int argc, char** argv) {
     if (*cg) return run_codegen(cg_blob, cg_out, cg_name);
     if (*r) return run_replay(rp);
     if (*ev_cmd) {
-      std::size_t pos = 0;
-      while (!ev_methods.empty() && pos != std::string::npos) {
-        const std::size_t next = ev_methods.find(',', pos);
-        ev.methods.push_back(ev_methods.substr(pos, next == std::string::npos ? next : next - pos));
-        pos = next == std::string::npos ? next : next + 1;
-      }
       ev.figures = !ev_no_figures;
       return run_eval(ev);
     }

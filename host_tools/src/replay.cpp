@@ -20,18 +20,34 @@ std::vector<std::string> compiled_models() {
   return out;
 }
 
+namespace {
+
+bool find_engine(const blob::ModelView& v, const std::vector<std::uint8_t>& blob,
+                 const fw::FilterConfig& config, std::unique_ptr<ReplayEngine>* out) {
+  return try_engine<model::hug_default::Dims>("hug_default", v, blob, config, out) ||
+         try_engine<model::hug_default_bip::Dims>("hug_default_bip", v, blob, config, out) ||
+         try_extra_engines(v, blob, config, out);
+}
+
+}  // namespace
+
 bool has_replay_engine(const std::vector<std::uint8_t>& blob) {
-  const blob::ModelView v = verify_or_throw(blob, "model");
-  return dims_match<model::hug_default::Dims>(v) || dims_match<model::hug_default_bip::Dims>(v) ||
-         make_extra_engine(blob, fw::FilterConfig{}) != nullptr;
+  return find_engine(verify_or_throw(blob, "model"), blob, fw::FilterConfig{}, nullptr);
+}
+
+std::unique_ptr<ReplayEngine> find_replay_engine(const std::vector<std::uint8_t>& blob,
+                                                 const fw::FilterConfig& config) {
+  std::unique_ptr<ReplayEngine> e;
+  find_engine(verify_or_throw(blob, "model"), blob, config, &e);
+  return e;
 }
 
 std::unique_ptr<ReplayEngine> make_replay_engine(const std::vector<std::uint8_t>& blob,
                                                  const fw::FilterConfig& config) {
-  if (auto e = try_engine<model::hug_default::Dims>("hug_default", blob, config)) return e;
-  if (auto e = try_engine<model::hug_default_bip::Dims>("hug_default_bip", blob, config)) return e;
-  if (auto e = make_extra_engine(blob, config)) return e;
-  const blob::Dims& d = verify_or_throw(blob, "model").dims;
+  const blob::ModelView v = verify_or_throw(blob, "model");
+  std::unique_ptr<ReplayEngine> e;
+  if (find_engine(v, blob, config, &e)) return e;
+  const blob::Dims& d = v.dims;
   std::string list;
   for (const auto& m : compiled_models())
     list += "\n  " + m;

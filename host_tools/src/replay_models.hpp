@@ -39,17 +39,19 @@ std::string describe(const char* name) {
   return buf;
 }
 
-// The firmware build for Dims when the (verified) blob has exactly its dimensions, else null.
+// Whether the compiled-in build for Dims fits the verified model `v`; if it does and `out` is not
+// null, the engine is made into *out (the blob is verified once, by the caller).
 template <typename Dims>
-std::unique_ptr<ReplayEngine> try_engine(const char* name, const std::vector<std::uint8_t>& blob,
-                                         const fw::FilterConfig& config) {
-  if (!dims_match<Dims>(verify_or_throw(blob, "model"))) return nullptr;
-  return std::make_unique<FirmwareReplay<Dims>>(name, blob, config);
+bool try_engine(const char* name, const blob::ModelView& v, const std::vector<std::uint8_t>& blob,
+                const fw::FilterConfig& config, std::unique_ptr<ReplayEngine>* out) {
+  if (!dims_match<Dims>(v)) return false;
+  if (out != nullptr) *out = std::make_unique<FirmwareReplay<Dims>>(name, blob, config);
+  return true;
 }
 
-// From the generated extra_models.cpp (BBIP_EXTRA_MODELS).
-std::unique_ptr<ReplayEngine> make_extra_engine(const std::vector<std::uint8_t>& blob,
-                                                const fw::FilterConfig& config);
+// From the generated extra_models.cpp (BBIP_EXTRA_MODELS): try_engine over the extra builds.
+bool try_extra_engines(const blob::ModelView& v, const std::vector<std::uint8_t>& blob,
+                       const fw::FilterConfig& config, std::unique_ptr<ReplayEngine>* out);
 std::vector<std::string> extra_models();
 
 }  // namespace bbip::host

@@ -62,9 +62,9 @@ TEST(Promp, PredictionsUseOnlyPastFrames) {
   }
 }
 
-// On one smooth class, conditioning on the observations predicts the response far better than
-// the prior mean does, and better as more of the demo is seen.
-TEST(Promp, ConditioningBeatsThePriorMean) {
+// On one smooth class, a held-out demo's response is predicted closely, and near the noise level
+// over its last quarter.
+TEST(Promp, PredictsAHeldOutDemoOfOneSmoothClass) {
   const Toy t = toy(scratch("cond"), 1);
   std::vector<const Demo*> train(t.demos.begin(), t.demos.end() - 2);
   const PrompModel promp(train, t.settings);

@@ -83,16 +83,22 @@ consteval Coefficients<T, N> taylor_coefficients(int first, int step, bool alter
   return out;
 }
 
-// sin(r) for |r| <= pi/4: r + r^3 * P(r^2), Horner from the highest term.
+// P(x) = c0 + x (c1 + x (c2 + ...)), Horner from the highest term (a fixed operation order).
+template <typename T, int N>
+T horner(const Coefficients<T, N>& k, T x) {
+  T acc = T(0);
+  for (int i = N - 1; i >= 0; --i)
+    acc = k.c[i] + x * acc;
+  return acc;
+}
+
+// sin(r) for |r| <= pi/4: r + r^3 * P(r^2).
 template <typename T>
 T sin_kernel(T r) {
   constexpr int kN = Constants<T>::kSinTerms;
   static constexpr Coefficients<T, kN> kC = taylor_coefficients<T, kN>(3, 2, true);
   const T r2 = r * r;
-  T acc = T(0);
-  for (int i = kN - 1; i >= 0; --i)
-    acc = kC.c[i] + r2 * acc;
-  return r + (r * r2) * acc;
+  return r + (r * r2) * horner(kC, r2);
 }
 
 // cos(r) for |r| <= pi/4: 1 + r^2 * P(r^2).
@@ -101,10 +107,7 @@ T cos_kernel(T r) {
   constexpr int kN = Constants<T>::kCosTerms;
   static constexpr Coefficients<T, kN> kC = taylor_coefficients<T, kN>(2, 2, true);
   const T r2 = r * r;
-  T acc = T(0);
-  for (int i = kN - 1; i >= 0; --i)
-    acc = kC.c[i] + r2 * acc;
-  return T(1) + r2 * acc;
+  return T(1) + r2 * horner(kC, r2);
 }
 
 template <typename T>
@@ -170,10 +173,7 @@ T exp(T x) {
   const T r = (x - k * C::kLn2Hi) - k * C::kLn2Lo;
   static constexpr detail::Coefficients<T, C::kExpTerms> kC =
       detail::taylor_coefficients<T, C::kExpTerms>(1, 1, false);
-  T acc = T(0);
-  for (int i = C::kExpTerms - 1; i >= 0; --i)
-    acc = kC.c[i] + r * acc;
-  const T er = T(1) + r * acc;
+  const T er = T(1) + r * detail::horner(kC, r);
   return std::ldexp(er, static_cast<int>(k));
 }
 
@@ -200,10 +200,7 @@ T log(T x) {
       c.c[i] = T(1) / T(2 * i + 3);  // s^3/3, s^5/5, ...
     return c;
   }();
-  T acc = T(0);
-  for (int i = kN - 1; i >= 0; --i)
-    acc = kC.c[i] + s2 * acc;
-  const T log_m = T(2) * (s + s * s2 * acc);
+  const T log_m = T(2) * (s + s * s2 * detail::horner(kC, s2));
   const T ef = static_cast<T>(e);
   return ef * C::kLn2Hi + (ef * C::kLn2Lo + log_m);
 }

@@ -45,8 +45,11 @@ class ReplayEngine {
 std::unique_ptr<ReplayEngine> make_replay_engine(const std::vector<std::uint8_t>& blob,
                                                  const fw::FilterConfig& config);
 std::vector<std::string> compiled_models();
-// Whether make_replay_engine() would find a firmware build for this blob.
+// Whether make_replay_engine() would find a firmware build for this blob (none is made).
 bool has_replay_engine(const std::vector<std::uint8_t>& blob);
+// The same lookup as make_replay_engine(), but null when no build fits (the blob must verify).
+std::unique_ptr<ReplayEngine> find_replay_engine(const std::vector<std::uint8_t>& blob,
+                                                 const fw::FilterConfig& config);
 // Reads a file written by write_replay_csv back (controlled, phase, class probabilities, status).
 ReplayResult read_replay_csv(const std::string& path, int controlled, int classes);  // "name (C classes, E members, Do+Dc DoFs)"
 
