@@ -128,9 +128,18 @@ Q7 clamp_to_limits(const Q7& q, const fw::ArmChain<double, 7>& chain) {
 // ---------------------------------------------------------------------------------------------
 // The person. Robot base frame; the person stands in front (+x) facing the robot, so the
 // person's left is the robot's right (-y).
+// Where a hand ends up in a hug. The person does not copy the robot's arm height; they see
+// whether its arm is high, level or low and choose a placement on the robot's body: under its
+// arm round the waist, round its back below its arms, or over its shoulder.
+enum Placement { kUnder = 0, kAround = 1, kOver = 2 };
+constexpr int kPlacements = 3;
+
 struct Person {
   double height, distance, y_offset, arm_length, shoulder_half, lag, gamma, lean;
-  double dz_left, dz_right, head_side;
+  double head_side;
+  // The person's own habit per hand and placement (how high over the shoulder, how far round
+  // the back): [hand][placement], hand 0 = the person's left.
+  double style_y[2][kPlacements], style_z[2][kPlacements];
 };
 constexpr double kFloorZ = -0.93;  // floor in the robot base frame (base on a pedestal)
 
@@ -144,10 +153,37 @@ Person draw_person(Rng& r) {
   p.lag = r.uniform(0.10, 0.30);   // reaction lag behind the robot, s
   p.gamma = r.uniform(0.8, 1.25);  // progress warp: <1 eager, >1 hesitant
   p.lean = r.uniform(0.06, 0.16);  // how far the torso comes forward, m
-  p.dz_left = r.normal(0.03);
-  p.dz_right = r.normal(0.03);
   p.head_side = r.uniform(0.04, 0.10);
+  for (int h = 0; h < 2; ++h) {
+    for (int k = 0; k < kPlacements; ++k) {
+      p.style_y[h][k] = r.normal(0.02);
+      p.style_z[h][k] = r.normal(0.04);
+    }
+  }
   return p;
+}
+
+// The placements on the robot's body (base frame, for the robot's left side: y > 0; the other
+// side mirrors y), and the detour a hand takes on the way: over the shoulder it rises above and
+// in front of the shoulder before dropping behind it; under the arm it goes wide round it.
+const V3 kPlacementAt[kPlacements] = {V3(0.02, 0.32, 0.06), V3(0.01, 0.30, 0.18),
+                                      V3(0.00, 0.20, 0.56)};
+const V3 kDetour[kPlacements] = {V3(0.04, 0.08, -0.03), V3(0.04, 0.05, 0.0), V3(0.06, 0.0, 0.10)};
+// Level fraction of the robot arm (0 low, 0.5 level, 1 high) that each placement answers, and how
+// sharply the person tells them apart.
+constexpr double kPlacementLevel[kPlacements] = {0.0, 0.5, 1.0};
+constexpr double kPerceptionWidth = 0.10;
+
+// How much the person commits to each placement, seeing the robot arm at level fraction a.
+void placement_weights(double a, double w[kPlacements]) {
+  double sum = 0.0;
+  for (int k = 0; k < kPlacements; ++k) {
+    const double d = (a - kPlacementLevel[k]) / kPerceptionWidth;
+    w[k] = std::exp(-0.5 * d * d);
+    sum += w[k];
+  }
+  for (int k = 0; k < kPlacements; ++k)
+    w[k] /= sum;
 }
 
 V3 lerp(const V3& a, const V3& b, double s) {
@@ -305,21 +341,30 @@ GeneratedDemo HugSimulator::generate(std::uint64_t seed, const std::string& stre
       const double yc = person.y_offset;
       const double zsh = kFloorZ + 0.818 * person.height - 0.02 * s;
       V3 wrist[2];
+      double raised[2];  // how far each hand goes up: 0 under the arm, 0.5 round the back, 1 over
       for (int h = 0; h < 2; ++h) {  // h = 0: person's left hand (robot's right side, -y)
         const double side = h == 0 ? -1.0 : 1.0;
-        const double a = h == 0 ? a_left : a_right;
-        const double dz = h == 0 ? person.dz_left : person.dz_right;
+        const V3 mirror(1.0, side, 1.0);
+        double w[kPlacements];
+        placement_weights(h == 0 ? a_left : a_right, w);
+        V3 target = V3::Zero();
+        V3 detour = V3::Zero();
+        raised[h] = 0.0;
+        for (int k = 0; k < kPlacements; ++k) {
+          const V3 habit(0.0, person.style_y[h][k], person.style_z[h][k]);
+          target += w[k] * (kPlacementAt[k] + habit).cwiseProduct(mirror);
+          detour += w[k] * kDetour[k].cwiseProduct(mirror);
+          raised[h] += w[k] * kPlacementLevel[k];
+        }
         const V3 shoulder(xc, yc + side * person.shoulder_half, zsh);
         const V3 rest(xc - 0.22, yc + side * (person.shoulder_half + 0.05), zsh - 0.40);
-        const V3 over_shoulder(0.00, side * 0.20, 0.56 + dz);  // over the robot's shoulder
-        const V3 under_arm(0.02, side * 0.32, 0.06 + dz);      // under its arm, round its waist
-        const V3 goal = lerp(rest, lerp(under_arm, over_shoulder, a), s);
+        const V3 goal = lerp(rest, target, s) + (4.0 * s * (1.0 - s)) * detour;
         V3 reach = goal - shoulder;
         const double n = reach.norm();
         if (n > person.arm_length) reach *= person.arm_length / n;
         wrist[h] = shoulder + reach;
       }
-      const V3 head(xc - 1.3 * person.lean * s, yc + person.head_side * (a_left - a_right) * s,
+      const V3 head(xc - 1.3 * person.lean * s, yc + person.head_side * (raised[0] - raised[1]) * s,
                     kFloorZ + person.height + 0.03 - 0.05 * s);
 
       double obs[9] = {head(0),     head(1),     head(2),     wrist[0](0), wrist[0](1),

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <unistd.h>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -261,6 +262,49 @@ TEST(Synth, PersonRespondsAfterTheRobotWithTheDrawnLag) {
   // The onset also depends on the person's progress warp and geometry, so the relation is
   // r ~ 0.5 by construction; r > 0.35 over 80 demos rejects "no relation" at p < 0.002.
   EXPECT_GT(corr, 0.35);
+}
+
+TEST(Synth, PersonChoosesAPlacementAndDoesNotCopyTheArmHeight) {
+  // The same person, the same class, many demos: the robot's end effector ends higher or lower
+  // with its drawn amplitude and pose noise, but the person's hand goes to the same place on the
+  // robot's body. Per (person, class), the slope of the person's final left-hand height on the
+  // robot's final left end-effector height; the median over 4 people x 3 classes. Person model 1
+  // copied the arm height: its median slope was 0.59. (A single group can have a large slope: when
+  // a robot arm meant to be level ends up high, the person reads it as high and goes over.)
+  bbip::host::HugSimulator sim(robot());
+  const auto left = robot().chains[0].to_arm_chain<7>();
+  std::vector<double> slopes;
+  for (int p = 0; p < 4; ++p) {
+    for (int c = 0; c < 3; ++c) {
+      std::vector<double> robot_z, hand_z;
+      for (int d = 0; d < 12; ++d) {
+        const auto g = sim.generate(5, "demo", p, d, c, c, false, 0.0);
+        const Eigen::Index last = g.table.rows() - 1;
+        robot_z.push_back(
+            bbip::fw::tip_position(left, Q7(g.table.row(last).segment<7>(10).transpose()))(2));
+        hand_z.push_back(g.table(last, 6));  // left_wrist_z, paired with the robot's left hand
+      }
+      const auto n = static_cast<double>(robot_z.size());
+      double mx = 0.0, my = 0.0;
+      for (std::size_t i = 0; i < robot_z.size(); ++i) {
+        mx += robot_z[i] / n;
+        my += hand_z[i] / n;
+      }
+      double sxy = 0.0, sxx = 0.0;
+      for (std::size_t i = 0; i < robot_z.size(); ++i) {
+        sxy += (robot_z[i] - mx) * (hand_z[i] - my);
+        sxx += (robot_z[i] - mx) * (robot_z[i] - mx);
+      }
+      slopes.push_back(std::abs(sxy / sxx));
+    }
+  }
+  std::sort(slopes.begin(), slopes.end());
+  const double median = 0.5 * (slopes[5] + slopes[6]);
+  std::printf(
+      "hand height on robot end-effector height, within person and class: median |slope| "
+      "%.3f (max %.3f)\n",
+      median, slopes.back());
+  EXPECT_LT(median, 0.2);
 }
 
 TEST(Synth, GlitchesAreInjectedAndRecorded) {
