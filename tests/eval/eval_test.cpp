@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "../tools/toy_dataset.hpp"
@@ -112,6 +113,26 @@ TEST(ReplayCsv, RoundTrip) {
     ASSERT_EQ(back.rows[k].status, r.rows[k].status);
   }
   EXPECT_THROW(read_replay_csv((dir / "r.csv").string(), 13, 3), DataError);
+}
+
+// Every frame of a demo reaches the filter, also when its timestamps are written to 6 decimals
+// (t = 2.433333 for frame 292 is 0.99996 ticks short of 292 periods: flooring dropped the last
+// frame of a third of the default demos).
+TEST(ReplayEngine, FeedsEveryFrameOfADemoWithRoundedTimestamps) {
+  const auto blob = read_file_bytes(BBIP_SOURCE_DIR "/codegen/models/hug_default.blob");
+  const auto engine = make_replay_engine(blob, bbip::fw::FilterConfig{});
+  CsvTable demo = read_csv(BBIP_SOURCE_DIR "/tests/golden/left_high_to_right_high_s01_d01.csv");
+  ASSERT_GT(demo.values.rows(), 293);
+  for (const Eigen::Index frames : {Eigen::Index{293}, Eigen::Index{121}, Eigen::Index{2}}) {
+    CsvTable cut = demo;
+    cut.values.conservativeResize(frames, demo.values.cols());
+    ASSERT_EQ(cut.values(frames - 1, 0),
+              std::round(static_cast<double>(frames - 1) / 120.0 * 1e6) / 1e6);
+    const ReplayResult r = engine->run(cut);
+    ASSERT_EQ(static_cast<Eigen::Index>(r.rows.size()), frames);
+    for (const auto& row : r.rows)
+      EXPECT_EQ(row.status, bbip::fw::TickStatus::kUpdated);
+  }
 }
 
 TEST(ReplayEngine, KnowsWhichDimensionsAreCompiledIn) {

@@ -45,7 +45,9 @@ class FirmwareReplay final : public ReplayEngine {
     const FilterCounters before = filter_->counters();
     ReplayResult res;
     const double t0 = d.t(0), t_end = d.t(d.t.size() - 1), period = 1.0 / rate_hz;
-    const auto ticks = static_cast<Eigen::Index>(std::floor((t_end - t0) / period + 1e-9)) + 1;
+    // The tick nearest the last frame: timestamps written with 6 decimals fall short of whole
+    // periods by up to 4e-5 ticks, so flooring would drop the last frame.
+    const auto ticks = static_cast<Eigen::Index>(std::lround((t_end - t0) / period)) + 1;
     Eigen::Index frame = 0;
     double se = 0.0;
     std::size_t n_se = 0;
