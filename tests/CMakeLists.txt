@@ -151,10 +151,11 @@ set_tests_properties(firmware.no_allocator_symbols PROPERTIES LABELS runtime)
 # evaluator configures and builds a firmware replay for them (the path a user's own dataset takes).
 bbip_add_gtest(eval_test LABELS eval SOURCES eval/eval_test.cpp LIBS bbip_replay)
 set(_eval ${CMAKE_CURRENT_BINARY_DIR}/eval)
-# Other class and DoF counts: 3 classes, 4 observed + 2 controlled, a switching folder, no robot.
+# Other class and DoF counts: 3 classes, 4 observed + 2 controlled, a switching folder, no robot;
+# the output path has a space and a quote in it (the evaluator runs shell commands on it).
 add_test(NAME eval.other_dimensions
   COMMAND sh -c "set -e; rm -rf \"$2\"; \"$1\" \"$2/ds\" 3 12 4 2 7 6; printf 'dataset:\\n  observed: [o0, o1, o2, o3]\\n  controlled: [c0, c1]\\nbasis: {count: 5, width: 0.03}\\nfilter: {measurement_noise_scale: 30.0}\\n' > \"$2/toy.yaml\"; \"$0\" eval --data \"$2/ds\" --config \"$2/toy.yaml\" --out \"$2/out\" --lstm-epochs 2; /usr/bin/python3 \"$3\" \"$2/out\" --methods B-BIP,BIP,ProMP,LSTM --sets non_switching,switching,k0_to_k1 --bbip-beats-bip switching"
-          $<TARGET_FILE:bbip> $<TARGET_FILE:make_toy_dataset> ${_eval}/other_dims
+          $<TARGET_FILE:bbip> $<TARGET_FILE:make_toy_dataset> "${_eval}/other dims'q"
           ${CMAKE_CURRENT_SOURCE_DIR}/eval/check_results.py)
 # The reduced evaluation of the hug benchmark: 2 people x 6 demos per class, 4 switching demos.
 add_test(NAME eval.reduced_hug

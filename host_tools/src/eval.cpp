@@ -113,8 +113,17 @@ int run_command(const std::string& cmd) {
   return rc;
 }
 
+// One shell word: single quotes, and each ' inside as '\'' (close, escaped quote, reopen).
 std::string quote(const fs::path& p) {
-  return "'" + p.string() + "'";
+  std::string out = "'";
+  for (const char ch : p.string()) {
+    if (ch == '\'') {
+      out += "'\\''";
+    } else {
+      out += ch;
+    }
+  }
+  return out + "'";
 }
 
 // A `bbip` with firmware builds for these blobs compiled in (BBIP_EXTRA_MODELS): configured and
@@ -129,8 +138,8 @@ fs::path build_firmware_replay(const fs::path& out, const std::vector<fs::path>&
   std::printf("  no firmware build for these dimensions in this binary: building one in %s\n",
               build.string().c_str());
   const std::string cmd = "cmake -S " + quote(BBIP_SOURCE_DIR) + " -B " + quote(build) +
-                          " -G Ninja -DCMAKE_BUILD_TYPE=Release -DBBIP_BUILD_TESTS=OFF" +
-                          " '-DBBIP_EXTRA_MODELS=" + list + "' > " + quote(log) +
+                          " -G Ninja -DCMAKE_BUILD_TYPE=Release -DBBIP_BUILD_TESTS=OFF" + " " +
+                          quote("-DBBIP_EXTRA_MODELS=" + list) + " > " + quote(log) +
                           " 2>&1 && cmake --build " + quote(build) + " --target bbip >> " +
                           quote(log) + " 2>&1";
   const auto t0 = Clock::now();
