@@ -173,6 +173,8 @@ const V3 kDetour[kPlacements] = {V3(0.04, 0.08, -0.03), V3(0.04, 0.05, 0.0), V3(
 // sharply the person tells them apart.
 constexpr double kPlacementLevel[kPlacements] = {0.0, 0.5, 1.0};
 constexpr double kPerceptionWidth = 0.10;
+// Natural frequency (rad/s) of the hand's commitment to a placement (see generate()).
+constexpr double kCommitOmega = 8.0;
 
 // How much the person commits to each placement, seeing the robot arm at level fraction a.
 void placement_weights(double a, double w[kPlacements]) {
@@ -241,8 +243,11 @@ GeneratedDemo HugSimulator::generate(std::uint64_t seed, const std::string& stre
                                 : classes()[static_cast<std::size_t>(from_class)] + "_to_" +
                                       classes()[static_cast<std::size_t>(to_class)];
 
+  std::string stream_name = stream;
+  stream_name += '/';
+  stream_name += label;
   for (std::uint64_t attempt = 0; attempt < 50; ++attempt) {
-    Rng r(stream_seed(seed, stream + "/" + label, up, ud, attempt));
+    Rng r(stream_seed(seed, stream_name, up, ud, attempt));
     // --- robot plan --------------------------------------------------------------------------
     RobotPlan plan;
     const double duration = r.uniform(2.0, 5.0);
@@ -298,6 +303,10 @@ GeneratedDemo HugSimulator::generate(std::uint64_t seed, const std::string& stre
     double max_ratio = 0.0;
     Q7 prev_l = Q7::Zero(), prev_r = Q7::Zero();
     fw::ChainFrames<double, 7> fl, fr;
+    // The placement a hand is committed to, and its rate: it follows the perceived placement
+    // through a critically damped second-order response, so a change of mind moves the hand
+    // like a reach (about 0.6 s, peak speed ~1 m/s for 35 cm), not in one frame.
+    double committed[2][kPlacements] = {}, committed_rate[2][kPlacements] = {};
     for (int i = 0; i < frames; ++i) {
       const double t = static_cast<double>(i) / rate_hz_;
       Q7 ql, qr;
@@ -345,8 +354,20 @@ GeneratedDemo HugSimulator::generate(std::uint64_t seed, const std::string& stre
       for (int h = 0; h < 2; ++h) {  // h = 0: person's left hand (robot's right side, -y)
         const double side = h == 0 ? -1.0 : 1.0;
         const V3 mirror(1.0, side, 1.0);
-        double w[kPlacements];
-        placement_weights(h == 0 ? a_left : a_right, w);
+        double perceived[kPlacements];
+        placement_weights(h == 0 ? a_left : a_right, perceived);
+        double* w = committed[h];
+        double* wd = committed_rate[h];
+        for (int k = 0; k < kPlacements; ++k) {
+          if (i == 0) {
+            w[k] = perceived[k];
+          } else {  // semi-implicit Euler at the frame rate (omega dt = 0.07: stable)
+            wd[k] +=
+                (kCommitOmega * kCommitOmega * (perceived[k] - w[k]) - 2.0 * kCommitOmega * wd[k]) /
+                rate_hz_;
+            w[k] += wd[k] / rate_hz_;
+          }
+        }
         V3 target = V3::Zero();
         V3 detour = V3::Zero();
         raised[h] = 0.0;
@@ -406,7 +427,7 @@ GeneratedDemo HugSimulator::generate(std::uint64_t seed, const std::string& stre
         out.table(i, 1 + col) += off;
       char buf[96];
       std::snprintf(buf, sizeof buf, "%s@%.3fs+%d",
-                    header()[static_cast<std::size_t>(1 + col)].c_str(),
+                    header()[static_cast<std::size_t>(col) + 1].c_str(),
                     static_cast<double>(start) / rate_hz_, len);
       out.truth.glitch = buf;
     }

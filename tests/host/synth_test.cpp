@@ -43,7 +43,7 @@ const bbip::host::RobotDescription& robot() {
 const fs::path& small_dataset() {
   static const fs::path dir = [] {
     // One folder per process: ctest runs each test of this file as its own process, in parallel.
-    const fs::path d =
+    fs::path d =
         fs::temp_directory_path() / ("bbip_synth_test_small_" + std::to_string(::getpid()));
     fs::remove_all(d);
     SynthOptions o;
@@ -183,7 +183,7 @@ std::map<std::string, std::vector<double>> wrist_height_difference(const bbip::h
 TEST(Synth, ClassesSeparateLateAndOverlapEarly) {
   const auto ds = bbip::host::read_dataset(small_dataset(), default_columns());
   // Late in the hug the person's hands are at class-specific heights (measured on 6 people x 6
-  // demos, seed 1: left_high +0.43 +- 0.04 m, middle +0.02 +- 0.06, right_high -0.39 +- 0.06)...
+  // demos, seed 1: left_high +0.40 +- 0.06 m, middle -0.01 +- 0.03, right_high -0.39 +- 0.07)...
   const auto late = wrist_height_difference(ds, 0.8, 1.0);
   double middle_mean = 0.0;
   for (double v : late.at("left_high"))
@@ -305,6 +305,29 @@ TEST(Synth, PersonChoosesAPlacementAndDoesNotCopyTheArmHeight) {
       "%.3f (max %.3f)\n",
       median, slopes.back());
   EXPECT_LT(median, 0.2);
+}
+
+TEST(Synth, HandsMoveAtHumanSpeeds) {
+  // Peak wrist speed over 1/12 s windows (which averages out the 1 mm marker noise), in hugs of
+  // every class and in switching hugs, where the person changes placement mid-reach. A person
+  // reaching round someone moves a hand at about 1 m/s; person model 2 before its commitment
+  // dynamics jumped to a new placement in a few frames (median peak 3.6 m/s in switching hugs).
+  bbip::host::HugSimulator sim(robot());
+  double peak = 0.0;
+  for (int d = 0; d < 24; ++d) {
+    const int from = d % 3;
+    const int to = d < 12 ? from : (from == 0 ? 2 : 0);
+    const auto g = sim.generate(13, "demo", d % 6, d, from, to, false, 0.0);
+    for (const Eigen::Index col : {Eigen::Index{4}, Eigen::Index{7}}) {
+      for (Eigen::Index i = 10; i < g.table.rows(); ++i) {
+        const Eigen::Vector3d step =
+            g.table.block<1, 3>(i, col).transpose() - g.table.block<1, 3>(i - 10, col).transpose();
+        peak = std::max(peak, step.norm() * 12.0);
+      }
+    }
+  }
+  std::printf("peak wrist speed %.2f m/s\n", peak);
+  EXPECT_LT(peak, 2.0);
 }
 
 TEST(Synth, GlitchesAreInjectedAndRecorded) {
