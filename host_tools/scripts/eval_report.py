@@ -200,7 +200,7 @@ def figures(out, methods):
     pairs = pairs_of(header)
     # Fig. 5: lag (robot behind the person, seconds) vs summed correlation.
     if pairs:
-        lags = np.arange(-60, 121)  # frames at 120 Hz: -0.5 s .. +1 s
+        lags = np.arange(-120, 121)  # frames at 120 Hz: -1 s .. +1 s
         fig, ax = plt.subplots(figsize=(6, 3.5))
         lag_result = {}
         for m in ["truth"] + methods:
