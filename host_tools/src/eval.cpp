@@ -59,33 +59,18 @@ Eigen::MatrixXd frame_predictions(const ReplayResult& r, const Demo& d, Eigen::M
   return out;
 }
 
-// End-effector height of a chain for joint values q (the firmware's forward kinematics).
+// End-effector height of a chain for joint values q (the firmware's forward kinematics), for
+// chains of 1..N joints: the chain length picks the fixed-size instantiation.
 template <int N>
-double tip_z_n(const ChainDescription& chain, const Eigen::VectorXd& q) {
-  const auto arm = chain.to_arm_chain<N>();
-  const Eigen::Matrix<double, N, 1> qn = q;
-  return fw::tip_position(arm, qn).z();
-}
 double tip_z(const ChainDescription& chain, const Eigen::VectorXd& q) {
-  switch (q.size()) {
-    case 1:
-      return tip_z_n<1>(chain, q);
-    case 2:
-      return tip_z_n<2>(chain, q);
-    case 3:
-      return tip_z_n<3>(chain, q);
-    case 4:
-      return tip_z_n<4>(chain, q);
-    case 5:
-      return tip_z_n<5>(chain, q);
-    case 6:
-      return tip_z_n<6>(chain, q);
-    case 7:
-      return tip_z_n<7>(chain, q);
-    case 8:
-      return tip_z_n<8>(chain, q);
-    default:
-      throw std::runtime_error("eval: chains of 1..8 joints are supported");
+  if (q.size() == N) {
+    const Eigen::Matrix<double, N, 1> qn = q;
+    return fw::tip_position(chain.to_arm_chain<N>(), qn).z();
+  }
+  if constexpr (N > 1) {
+    return tip_z<N - 1>(chain, q);
+  } else {
+    throw std::runtime_error("eval: chains of 1..8 joints are supported");
   }
 }
 
@@ -408,7 +393,7 @@ int run_eval(const EvalOptions& opt) {
           ok = ok && chain_cols[c][j] >= 0;
           qc(static_cast<Eigen::Index>(j)) = ok ? q(chain_cols[c][j]) : 0.0;
         }
-        put(ok ? tip_z(robot.chains[c], qc) : std::nan(""));
+        put(ok ? tip_z<8>(robot.chains[c], qc) : std::nan(""));
       }
     };
     for (Eigen::Index k = 0; k < d.observed.rows(); ++k) {
