@@ -57,8 +57,9 @@ add_test(NAME cli.inspect_good COMMAND $<TARGET_FILE:bbip> inspect ${_model_dir}
 set_tests_properties(cli.inspect_good PROPERTIES DEPENDS cli.train_small
   PASS_REGULAR_EXPRESSION "verification: ok")
 # A corrupted copy: exit 1 and the status name.
+# One byte in the middle of the blob, inside the ensembles (the bulk of it), not in padding.
 add_test(NAME cli.inspect_corrupt
-  COMMAND sh -c "cp \"$1/model.blob\" \"$1/bad.blob\" && printf '\\377' | dd of=\"$1/bad.blob\" bs=1 seek=4000 conv=notrunc 2>/dev/null; out=$(\"$0\" inspect \"$1/bad.blob\"); rc=$?; echo \"$out\"; [ $rc -eq 1 ] && echo \"$out\" | grep -q 'verification FAILED: section_crc_mismatch'"
+  COMMAND sh -c "cp \"$1/model.blob\" \"$1/bad.blob\" && printf '\\377' | dd of=\"$1/bad.blob\" bs=1 seek=$(( $(stat -c %s \"$1/bad.blob\") / 2 )) conv=notrunc 2>/dev/null; out=$(\"$0\" inspect \"$1/bad.blob\"); rc=$?; echo \"$out\"; [ $rc -eq 1 ] && echo \"$out\" | grep -q 'verification FAILED: section_crc_mismatch'"
           $<TARGET_FILE:bbip> ${_model_dir})
 set_tests_properties(cli.inspect_corrupt PROPERTIES DEPENDS cli.train_small)
 set_tests_properties(cli.train_small cli.inspect_good cli.inspect_corrupt PROPERTIES LABELS "blob;train")

@@ -98,6 +98,9 @@ std::vector<std::uint8_t> TrainedModel::to_blob() const {
   w.add_f32(t::kLdaCoef, 0, d.classes, d.lda_rank, to_f32(lda.coef));
   w.add_f32(t::kLdaIntercept, 0, 1, d.classes, to_f32(lda.intercept.transpose()));
   if (!metadata.empty()) w.add_strings(t::kMetadata, 0, metadata, false);
+  if (evidence_noise.size() > 0) {
+    w.add_f32(t::kEvidenceNoise, 0, d.observed, d.observed, to_f32(evidence_noise), false);
+  }
   return w.finish(d);
 }
 
@@ -123,6 +126,7 @@ TrainedModel TrainedModel::from_view(const blob::ModelView& v) {
   m.lda.coef = from_view_f32(v.lda_coef);
   m.lda.intercept = from_view_f32(v.lda_intercept).row(0).transpose();
   m.metadata = strings(v.metadata);
+  if (!v.evidence_noise.empty()) m.evidence_noise = from_view_f32(v.evidence_noise);
   return m;
 }
 

@@ -381,6 +381,9 @@ TrainedModel train(const Dataset& data, const Config& config, const TrainOptions
 
   // 5) Noise.
   m.measurement_noise = (ts.measurement_noise_scale * res_ms.head(Do)).asDiagonal();
+  // The class evidence looks at one frame at a time, so it takes the residual as it is (floored
+  // at (1 um)^2 so that a perfectly fitted DoF still gives a positive definite matrix).
+  m.evidence_noise = res_ms.head(Do).cwiseMax(1e-12).asDiagonal();
   m.process_noise << 0.25, 0.5, 0.5, 1.0;
   m.process_noise *= ts.process_noise;
 

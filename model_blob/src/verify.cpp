@@ -60,6 +60,7 @@ constexpr Known kKnown[] = {
     {tag::kLdaCoef, ElementType::kFloat32, false, true},
     {tag::kLdaIntercept, ElementType::kFloat32, false, true},
     {tag::kMetadata, ElementType::kStrings, false, false},
+    {tag::kEvidenceNoise, ElementType::kFloat32, false, false},
 };
 
 const Known* find_known(std::uint32_t t) {
@@ -67,6 +68,36 @@ const Known* find_known(std::uint32_t t) {
     if (k.tag == t) return &k;
   }
   return nullptr;
+}
+
+// A symmetric positive definite Do x Do matrix: symmetry to 1e-6 relative, then a Cholesky
+// factorisation in `L` (Do x Do floats) with every pivot positive.
+bool positive_definite(const ArrayView<float>& A, std::uint32_t Do, float* L) {
+  for (std::uint32_t i = 0; i < Do; ++i) {
+    for (std::uint32_t j = 0; j < i; ++j) {
+      const float a = A(i, j), b = A(j, i);
+      const float scale = (a < 0 ? -a : a) + (b < 0 ? -b : b);
+      if ((a - b > 1e-6f * scale) || (b - a > 1e-6f * scale)) return false;
+    }
+  }
+  for (std::uint32_t i = 0; i < Do; ++i) {
+    for (std::uint32_t j = 0; j <= i; ++j) {
+      float s = A(i, j);
+      for (std::uint32_t m = 0; m < j; ++m)
+        s -= L[static_cast<std::size_t>(i) * Do + m] * L[static_cast<std::size_t>(j) * Do + m];
+      if (i == j) {
+        if (!(s > 0.0f)) return false;
+        // sqrt by Newton iterations (fixed count) keeps <cmath> out of the verifier.
+        float r = s > 1.0f ? s : 1.0f;
+        for (int it = 0; it < 64; ++it)
+          r = 0.5f * (r + s / r);
+        L[static_cast<std::size_t>(i) * Do + i] = r;
+      } else {
+        L[static_cast<std::size_t>(i) * Do + j] = s / L[static_cast<std::size_t>(j) * Do + j];
+      }
+    }
+  }
+  return true;
 }
 
 Status fail(Status s, Diagnostic* diag, std::uint32_t t = 0, std::uint32_t index = 0) {
@@ -325,6 +356,16 @@ Status verify(const std::uint8_t* data, std::size_t size, const Expected* expect
   for (const auto& s : shapes) {
     if (!shape(s.t, s.rows, s.cols)) return fail(Status::kInconsistentDims, diag, s.t);
   }
+  auto has = [&](std::uint32_t t) {
+    std::size_t i = 0;
+    while (kKnown[i].tag != t)
+      ++i;
+    return have[i];
+  };
+  const bool have_evidence_noise = has(tag::kEvidenceNoise);
+  if (have_evidence_noise && !shape(tag::kEvidenceNoise, Do, Do)) {
+    return fail(Status::kInconsistentDims, diag, tag::kEvidenceNoise);
+  }
   {
     const Entry& ne = entry(tag::kNames);
     if (ne.rows != nclasses + d.dofs() || !valid_strings(data + ne.offset, ne.size, ne.rows)) {
@@ -337,11 +378,8 @@ Status verify(const std::uint8_t* data, std::size_t size, const Expected* expect
     }
     v.class_names = StringsView(names, split, nclasses);
     v.dof_names = StringsView(names + split, ne.size - split, d.dofs());
-    std::size_t mk = 0;
-    while (kKnown[mk].tag != tag::kMetadata)
-      ++mk;
-    if (have[mk]) {
-      const Entry& me = found[mk];
+    if (has(tag::kMetadata)) {
+      const Entry& me = entry(tag::kMetadata);
       if (!valid_strings(data + me.offset, me.size, me.rows)) {
         return fail(Status::kInvalidValue, diag, tag::kMetadata);
       }
@@ -388,6 +426,7 @@ Status verify(const std::uint8_t* data, std::size_t size, const Expected* expect
   v.lda_projection = view(tag::kLdaProjection);
   v.lda_coef = view(tag::kLdaCoef);
   v.lda_intercept = view(tag::kLdaIntercept);
+  if (have_evidence_noise) v.evidence_noise = view(tag::kEvidenceNoise);
   for (std::uint32_t c = 0; c < nclasses; ++c) {
     v.ensemble[c] = ArrayView<float>(data + ens[c].offset, ens[c].rows, ens[c].cols);
   }
@@ -407,38 +446,16 @@ Status verify(const std::uint8_t* data, std::size_t size, const Expected* expect
     return fail(Status::kPriorsNotNormalised, diag, tag::kPriors);
   }
 
-  // R symmetric positive definite: Cholesky in the caller's workspace.
+  // R (and the evidence noise, when present) symmetric positive definite: Cholesky in the
+  // caller's workspace.
   if (workspace == nullptr || workspace_floats < verify_workspace_floats(Do)) {
     return fail(Status::kWorkspaceTooSmall, diag, tag::kMeasurementNoise);
   }
-  const auto& R = v.measurement_noise;
-  for (std::uint32_t i = 0; i < Do; ++i) {
-    for (std::uint32_t j = 0; j < i; ++j) {
-      const float a = R(i, j), b = R(j, i);
-      const float scale = (a < 0 ? -a : a) + (b < 0 ? -b : b);
-      if ((a - b > 1e-6f * scale) || (b - a > 1e-6f * scale)) {
-        return fail(Status::kNoiseNotPositiveDefinite, diag, tag::kMeasurementNoise);
-      }
-    }
+  if (!positive_definite(v.measurement_noise, Do, workspace)) {
+    return fail(Status::kNoiseNotPositiveDefinite, diag, tag::kMeasurementNoise);
   }
-  float* L = workspace;
-  for (std::uint32_t i = 0; i < Do; ++i) {
-    for (std::uint32_t j = 0; j <= i; ++j) {
-      float s = R(i, j);
-      for (std::uint32_t m = 0; m < j; ++m)
-        s -= L[static_cast<std::size_t>(i) * Do + m] * L[static_cast<std::size_t>(j) * Do + m];
-      if (i == j) {
-        if (!(s > 0.0f))
-          return fail(Status::kNoiseNotPositiveDefinite, diag, tag::kMeasurementNoise);
-        // sqrt by Newton iterations (fixed count) keeps <cmath> out of the verifier.
-        float r = s > 1.0f ? s : 1.0f;
-        for (int it = 0; it < 64; ++it)
-          r = 0.5f * (r + s / r);
-        L[static_cast<std::size_t>(i) * Do + i] = r;
-      } else {
-        L[static_cast<std::size_t>(i) * Do + j] = s / L[static_cast<std::size_t>(j) * Do + j];
-      }
-    }
+  if (have_evidence_noise && !positive_definite(v.evidence_noise, Do, workspace)) {
+    return fail(Status::kNoiseNotPositiveDefinite, diag, tag::kEvidenceNoise);
   }
   // Q symmetric positive semidefinite (the phase block is rank one by construction).
   const auto& Q = v.process_noise;

@@ -44,6 +44,7 @@ TrainedModel small_model(int classes = 2, int Do = 2, int Dc = 1, int B = 3) {
     m.phase_priors.row(c) << 0.0, 1e-4, 0.004 + 0.001 * c, 1e-7;
   m.measurement_noise = Eigen::MatrixXd::Identity(Do, Do) * 1e-5;
   m.measurement_noise(0, Do - 1) = m.measurement_noise(Do - 1, 0) = Do > 1 ? 2e-6 : 1e-5;
+  m.evidence_noise = Eigen::MatrixXd::Identity(Do, Do) * 3e-8;
   m.process_noise << 0.25e-7, 0.5e-7, 0.5e-7, 1e-7;
   const int k = classes - 1;
   m.lda.mean = Eigen::VectorXd::LinSpaced(Do, 0.1, 0.2);
@@ -131,6 +132,9 @@ TEST(Blob, RoundTrip) {
   EXPECT_NEAR(back.basis_width, 0.012, 1e-9);
   EXPECT_LT((back.lda.projection - m.lda.projection).cwiseAbs().maxCoeff(), 1e-7);
   EXPECT_LT((back.measurement_noise - m.measurement_noise).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_EQ(v.minor, 1);
+  ASSERT_FALSE(v.evidence_noise.empty());
+  EXPECT_LT((back.evidence_noise - m.evidence_noise).cwiseAbs().maxCoeff(), 1e-14);
   // Byte-identical when written again.
   EXPECT_EQ(m.to_blob(), bytes);
   // Every section 16-byte aligned.
@@ -158,7 +162,7 @@ TEST(Blob, OverheadAtPaperScaleUnderOneKiB) {
   std::size_t floats = 0;
   for (const auto& e : m.ensembles)
     floats += static_cast<std::size_t>(e.size());
-  floats += static_cast<std::size_t>(m.basis + 1 + 3 * 5 + 81 + 4 + 9 + 9 * 2 + 3 * 2 + 3);
+  floats += static_cast<std::size_t>(m.basis + 1 + 3 * 5 + 81 + 4 + 9 + 9 * 2 + 3 * 2 + 3 + 81);
   const std::size_t overhead = bytes.size() - 4 * floats;
   std::printf("paper-scale blob: %zu bytes, %zu float bytes, overhead %zu bytes\n", bytes.size(),
               4 * floats, overhead);
@@ -373,6 +377,43 @@ TEST(Blob, MeasurementNoiseMustBePositiveDefinite) {
   b::Diagnostic diag;
   EXPECT_EQ(check(m.to_blob(), nullptr, &diag), b::Status::kNoiseNotPositiveDefinite);
   EXPECT_EQ(diag.tag, b::tag::kProcessNoise);
+}
+
+// ENOI (format 1.1) is optional: a model without it (what a 1.0 trainer wrote) still verifies,
+// and the view says it is absent; when present it is checked like R.
+TEST(Blob, EvidenceNoiseIsOptionalAndCheckedWhenPresent) {
+  TrainedModel m = small_model();
+  m.evidence_noise.resize(0, 0);
+  Bytes bytes = m.to_blob();
+  std::vector<float> ws(4);
+  b::ModelView v;
+  ASSERT_EQ(b::verify(bytes.data(), bytes.size(), nullptr, ws.data(), ws.size(), &v),
+            b::Status::kOk);
+  EXPECT_TRUE(v.evidence_noise.empty());
+  EXPECT_EQ(TrainedModel::from_view(v).evidence_noise.size(), 0);
+  EXPECT_EQ(get32(bytes, b::hdr::kSectionCount) + 1,
+            get32(small_model().to_blob(), b::hdr::kSectionCount));
+
+  b::Diagnostic diag;
+  m = small_model();
+  m.evidence_noise << 1e-8, 2e-8, 2e-8, 1e-8;  // symmetric, indefinite
+  EXPECT_EQ(check(m.to_blob(), nullptr, &diag), b::Status::kNoiseNotPositiveDefinite);
+  EXPECT_EQ(diag.tag, b::tag::kEvidenceNoise);
+  m = small_model();
+  m.evidence_noise(0, 1) = 1e-8;  // not symmetric
+  EXPECT_EQ(check(m.to_blob(), nullptr, &diag), b::Status::kNoiseNotPositiveDefinite);
+  EXPECT_EQ(diag.tag, b::tag::kEvidenceNoise);
+  bytes = small_model().to_blob();
+  const std::size_t e = entry_of(bytes, b::tag::kEvidenceNoise);
+  put32(bytes, e + b::sec::kRows, 1);  // 1 x 4: the same 16 bytes, not Do x Do
+  put32(bytes, e + b::sec::kCols, 4);
+  reseal(bytes);
+  EXPECT_EQ(check(bytes, nullptr, &diag), b::Status::kInconsistentDims);
+  EXPECT_EQ(diag.tag, b::tag::kEvidenceNoise);
+  m = small_model();
+  m.evidence_noise(1, 1) = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(check(m.to_blob(), nullptr, &diag), b::Status::kNonFiniteValue);
+  EXPECT_EQ(diag.tag, b::tag::kEvidenceNoise);
 }
 
 TEST(Blob, WorkspaceTooSmall) {

@@ -259,6 +259,13 @@ TEST(Train, ModelStructure) {
     EXPECT_NEAR(m.measurement_noise(d, d), want, 1e-12 * want);
   }
   EXPECT_GT(m.measurement_noise.diagonal().minCoeff(), 1e-8);
+  // The class evidence's noise: the same residual, not inflated (one frame at a time).
+  ASSERT_EQ(m.evidence_noise.rows(), 9);
+  EXPECT_TRUE(m.evidence_noise.isDiagonal());
+  for (int d = 0; d < 9; ++d) {
+    const double want = t.report.fit_rms(d) * t.report.fit_rms(d);
+    EXPECT_NEAR(m.evidence_noise(d, d), want, 1e-12 * want);
+  }
   EXPECT_EQ(m.lda.projection.cols(), 2);
   // The blob verifies against the dimensions the firmware would be built with.
   const auto bytes = m.to_blob();

@@ -31,7 +31,9 @@ struct TrainedModel {
   std::vector<Eigen::MatrixXd> ensembles;  // per class: E_c x (2 + D B)
   Eigen::VectorXd class_priors;            // C
   Eigen::MatrixXd phase_priors;            // C x 4: phase mean, var, velocity mean, var
-  Eigen::MatrixXd measurement_noise;       // Do x Do
+  Eigen::MatrixXd measurement_noise;       // Do x Do: R of the ensemble update
+  Eigen::MatrixXd evidence_noise;          // Do x Do: one frame's noise in the class evidence
+                                           // (empty: not written, as in format 1.0)
   Eigen::Matrix2d process_noise;
   LdaModel lda;
   std::vector<std::string> metadata;  // "key=value"

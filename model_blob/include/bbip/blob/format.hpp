@@ -16,7 +16,7 @@ static_assert(std::endian::native == std::endian::little,
 
 inline constexpr std::uint8_t kMagic[8] = {'B', 'B', 'I', 'P', 'M', 'D', 'L', 0};
 inline constexpr std::uint16_t kVersionMajor = 1;  // incompatible layout changes
-inline constexpr std::uint16_t kVersionMinor = 0;  // compatible additions (new optional sections)
+inline constexpr std::uint16_t kVersionMinor = 1;  // compatible additions (new optional sections)
 inline constexpr std::uint32_t kHeaderSize = 64;
 inline constexpr std::uint32_t kSectionEntrySize = 32;
 inline constexpr std::uint32_t kAlignment = 16;  // every section's offset
@@ -40,7 +40,7 @@ constexpr std::uint32_t fourcc(char a, char b, char c, char d) {
          static_cast<std::uint32_t>(static_cast<unsigned char>(d)) << 24;
 }
 
-// Section tags of version 1.0. `index` distinguishes per-class sections.
+// Section tags. `index` distinguishes per-class sections.
 namespace tag {
 inline constexpr std::uint32_t kDims = fourcc('D', 'I', 'M', 'S');      // u32 1 x (5 + C)
 inline constexpr std::uint32_t kNames = fourcc('N', 'A', 'M', 'E');     // strings: C + Do + Dc
@@ -54,7 +54,9 @@ inline constexpr std::uint32_t kLdaProjection = fourcc('L', 'D', 'A', 'W');     
 inline constexpr std::uint32_t kLdaCoef = fourcc('L', 'D', 'A', 'B');           // f32 C x k
 inline constexpr std::uint32_t kLdaIntercept = fourcc('L', 'D', 'A', '0');      // f32 1 x C
 inline constexpr std::uint32_t kMetadata = fourcc('M', 'E', 'T', 'A');  // strings (optional)
-// Reserved for the safety gate (minor version 1.1+): robot chains and capsules.
+// Since 1.1 (optional): per-frame noise of the class evidence, f32 Do x Do.
+inline constexpr std::uint32_t kEvidenceNoise = fourcc('E', 'N', 'O', 'I');
+// Reserved for the safety gate (minor version 1.2+): robot chains and capsules.
 inline constexpr std::uint32_t kRobotChains = fourcc('R', 'O', 'B', 'O');
 inline constexpr std::uint32_t kCapsules = fourcc('C', 'A', 'P', 'S');
 }  // namespace tag

@@ -91,6 +91,11 @@ class ArrayView {
     std::memcpy(&v, data_ + static_cast<std::size_t>(i) * sizeof(T), sizeof(T));
     return v;
   }
+  // n consecutive values of row r from column c (the caller keeps c + n <= cols).
+  void copy_row(std::uint32_t r, std::uint32_t c, std::uint32_t n, T* out) const {
+    std::memcpy(out, data_ + (static_cast<std::size_t>(r) * cols_ + c) * sizeof(T),
+                static_cast<std::size_t>(n) * sizeof(T));
+  }
   std::uint32_t rows() const { return rows_; }
   std::uint32_t cols() const { return cols_; }
   std::uint32_t size() const { return rows_ * cols_; }
@@ -137,6 +142,9 @@ struct ModelView {
   ArrayView<float> lda_projection;     // Do x k
   ArrayView<float> lda_coef;           // C x k
   ArrayView<float> lda_intercept;      // 1 x C
+  // Since format 1.1, optional (empty() when absent): Do x Do noise of one frame in the class
+  // evidence (the basis-fit residual; R is that inflated for the update).
+  ArrayView<float> evidence_noise;
 };
 
 // Workspace the verifier needs (floats) for a model with `observed` observed DoFs.
