@@ -164,3 +164,9 @@ add_test(NAME eval.reduced_hug
           $<TARGET_FILE:bbip> ${_eval}/reduced_hug ${CMAKE_CURRENT_SOURCE_DIR}/eval/check_results.py)
 set_tests_properties(eval.other_dimensions eval.reduced_hug PROPERTIES LABELS eval TIMEOUT 900
   RUN_SERIAL TRUE)
+# Command speeds of the reduced run's traces: the script runs, and the demonstrated robot stays
+# within the URDF's velocity limits (the simulator's promise; 1e-3 for the traces' 6 decimals).
+add_test(NAME eval.command_speed
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/host_tools/scripts/command_speed.py
+          ${_eval}/reduced_hug/out/traces --max-peak truth=1.001)
+set_tests_properties(eval.command_speed PROPERTIES LABELS eval DEPENDS eval.reduced_hug)

@@ -1,5 +1,5 @@
 # bbip train split: validation demos are never trained on (bbip eval reuses this).
-model_id: 4fee50f9
+model_id: a05b2bc9
 dataset: out/hug_default
 config: hug_default.yaml
 split_seed: 1

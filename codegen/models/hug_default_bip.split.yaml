@@ -1,5 +1,5 @@
 # bbip train split: validation demos are never trained on (bbip eval reuses this).
-model_id: 767ce63a
+model_id: fd356a81
 dataset: out/hug_default
 config: hug_default.yaml
 split_seed: 1

@@ -140,7 +140,7 @@ fs::path build_firmware_replay(const fs::path& out, const std::vector<fs::path>&
 std::vector<ReplayResult> replay_by_subprocess(const fs::path& bbip, const fs::path& blob,
                                                const std::vector<TestDemo>& tests,
                                                const fs::path& dir, int controlled, int classes,
-                                               float ensemble_evidence) {
+                                               fw::ClassEvidence evidence) {
   const fs::path in = dir / "in", outdir = dir / "out";
   fs::remove_all(dir);
   fs::create_directories(in);
@@ -148,9 +148,9 @@ std::vector<ReplayResult> replay_by_subprocess(const fs::path& bbip, const fs::p
     fs::create_symlink(fs::absolute(tests[i].demo->path), in / (std::to_string(i) + ".csv"));
   }
   const std::string cmd = quote(bbip) + " replay --model " + quote(blob) + " --demo " + quote(in) +
-                          " --out " + quote(outdir) + " --ensemble-evidence " +
-                          std::to_string(ensemble_evidence) + " > " + quote(dir / "replay.log") +
-                          " 2>&1";
+                          " --out " + quote(outdir) + " --class-evidence " +
+                          (evidence == fw::ClassEvidence::kLda ? "lda" : "prior") + " > " +
+                          quote(dir / "replay.log") + " 2>&1";
   if (run_command(cmd) != 0) {
     throw std::runtime_error("eval: replay failed; see " + (dir / "replay.log").string());
   }
@@ -243,7 +243,7 @@ int run_eval(const EvalOptions& opt) {
       const auto& b = multi ? blob : blob_bip;
       const TrainedModel& model = multi ? bbip_model : bip_model;
       fw::FilterConfig fc;
-      if (m == "B-BIP-paper") fc.ensemble_evidence_weight = 0.0f;
+      if (m == "B-BIP-paper") fc.class_evidence = fw::ClassEvidence::kLda;
       // In this process when the dimensions are compiled in, else by a firmware build for them.
       const auto engine = find_replay_engine(b, fc);
       std::vector<ReplayResult> sub;
@@ -253,7 +253,7 @@ int run_eval(const EvalOptions& opt) {
         }
         sub = replay_by_subprocess(replay_bin, models / (multi ? "bbip.blob" : "bip.blob"), tests,
                                    opt.out / ("replay_" + m), model.controlled(), model.classes(),
-                                   fc.ensemble_evidence_weight);
+                                   fc.class_evidence);
       }
       for (std::size_t i = 0; i < tests.size(); ++i) {
         const ReplayResult r = engine ? engine->run(read_csv(tests[i].demo->path)) : sub[i];

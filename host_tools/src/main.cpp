@@ -334,12 +334,17 @@ int main(int argc, char** argv) {
   r->add_option("--lookahead", rp.filter.phase_lookahead_ticks,
                 "phase look-ahead in ticks (actuator latency)")
       ->capture_default_str();
-  r->add_option("--ensemble-evidence", rp.filter.ensemble_evidence_weight,
-                "weight of the sub-ensembles' predictive likelihood in the class posterior "
-                "(0 = the paper's LDA only)")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0f, 10.0f));
+  static const std::map<std::string, bbip::fw::ClassEvidence> kClassEvidence = {
+      {"prior", bbip::fw::ClassEvidence::kPriorPredictive}, {"lda", bbip::fw::ClassEvidence::kLda}};
+  r->add_option("--class-evidence", rp.filter.class_evidence,
+                "class posterior of a frame: prior (default; each class's training demos at its "
+                "members' current phases) or lda (the paper's per-frame LDA)")
+      ->transform(CLI::CheckedTransformer(kClassEvidence, CLI::ignore_case));
   r->add_option("--seed", rp.filter.seed, "filter noise seed")->capture_default_str();
+  r->add_option("--class-smoothing", rp.filter.class_smoothing_ticks,
+                "time constant in ticks of a low-pass on the class probabilities (0 = none)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0f, 1200.0f));
 
   EvalOptions ev;
   auto* ev_cmd = app.add_subcommand(

@@ -1,6 +1,7 @@
 // The B-BIP runtime on the default model: init checks, input handling, determinism, precision.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -233,6 +234,65 @@ TEST(Runtime, CollapsedEnsembleStaysHealthy) {
     ASSERT_EQ(f->tick(y, &o), TickStatus::kUpdated) << "tick " << i;
   }
   EXPECT_TRUE(std::isfinite(o.phase));
+}
+
+// A blob without ENOI (as format 1.0 wrote it) loads, and its class evidence takes R as the
+// frame noise: bit for bit the same as a blob whose ENOI is R. The default model's own ENOI (the
+// uninflated residual) gives other probabilities.
+TEST(Runtime, BlobWithoutEvidenceNoiseUsesR) {
+  static std::vector<float> ws(81);
+  static blob::ModelView v;
+  ASSERT_EQ(blob::verify(kBlob, kBlobSize, nullptr, ws.data(), ws.size(), &v), blob::Status::kOk);
+  ASSERT_FALSE(v.evidence_noise.empty());
+  bbip::host::TrainedModel without = bbip::host::TrainedModel::from_view(v);
+  without.evidence_noise.resize(0, 0);
+  bbip::host::TrainedModel with_r = bbip::host::TrainedModel::from_view(v);
+  with_r.evidence_noise = with_r.measurement_noise;
+  const auto a = without.to_blob(), b = with_r.to_blob();
+  auto fa = std::make_unique<Filter>(), fb = std::make_unique<Filter>();
+  ASSERT_EQ(fa->init(a.data(), a.size(), {}), blob::Status::kOk);
+  ASSERT_EQ(fb->init(b.data(), b.size(), {}), blob::Status::kOk);
+  std::vector<Filter::Output> oa, ob, od;
+  run<Filter, float>(*fa, oa);
+  run<Filter, float>(*fb, ob);
+  run<Filter, float>(*make<Filter>(), od);
+  ASSERT_EQ(oa.size(), ob.size());
+  double differs = 0;
+  for (std::size_t i = 0; i < oa.size(); ++i) {
+    ASSERT_EQ(std::memcmp(&oa[i], &ob[i], sizeof(Filter::Output)), 0) << "tick " << i;
+    differs = std::max(differs, static_cast<double>(std::fabs(oa[i].class_probability[0] -
+                                                              od[i].class_probability[0])));
+  }
+  EXPECT_GT(differs, 0.1);
+}
+
+// The optional low-pass on the class probabilities: no tick moves a probability by more than
+// a = 1 - exp(-1/tau) (the posterior of a frame is in [0, 1]); without it the default evidence
+// flips a probability by more than half within one tick on the golden switching demo.
+TEST(Runtime, ClassSmoothingBoundsTheChangePerTick) {
+  auto max_step = [](const std::vector<Filter::Output>& out) {
+    double m = 0;
+    for (std::size_t i = 1; i < out.size(); ++i) {
+      for (std::size_t c = 0; c < out[i].class_probability.size(); ++c) {
+        m = std::max(m, static_cast<double>(std::fabs(out[i].class_probability[c] -
+                                                      out[i - 1].class_probability[c])));
+      }
+    }
+    return m;
+  };
+  std::vector<Filter::Output> sharp, smooth;
+  run<Filter, float>(*make<Filter>(), sharp);
+  bbip::fw::FilterConfig cfg;
+  cfg.class_smoothing_ticks = 6.0f;
+  run<Filter, float>(*make<Filter>(cfg), smooth);
+  const double a = 1.0 - std::exp(-1.0 / 6.0);
+  std::printf(
+      "largest change of a class probability in one tick: %.3f sharp, %.3f smoothed "
+      "(bound %.3f)\n",
+      max_step(sharp), max_step(smooth), a);
+  EXPECT_GT(max_step(sharp), 0.5);
+  EXPECT_LE(max_step(smooth), a + 1e-5);
+  EXPECT_GT(smooth.back().class_probability[2], 0.9f);  // still ends right-high
 }
 
 }  // namespace

@@ -2,10 +2,13 @@
 // (tests/CMakeLists.txt), running through the same firmware filter.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <memory>
+#include <vector>
 
 #include "bbip/blended_filter.hpp"
 #include "bbip/host/dataset.hpp"
+#include "bbip/host/model.hpp"
 #include "bbip/model/toy/model_dims.hpp"
 
 namespace {
@@ -59,6 +62,74 @@ TEST(TinyModel, FiltersItsOwnDemosAndTellsTheClasses) {
     EXPECT_GT(own / n, 0.6);
     EXPECT_LT(mse, 0.25 * var);
     EXPECT_GT(out.phase, 0.7f);
+  }
+}
+
+// Two classes whose observed DoF o0 makes the same bump, at different times in the hug: k0 early
+// (phase 0.25), k1 late (0.76). Over a whole demo both give the same values equally often, so no
+// evidence that looks at a frame alone can tell them apart (a fitted LDA would be blind: here
+// its coefficients are zero). Where the hug is tells them apart: the default class evidence reads
+// each class's demos at its members' current phases, so at the top of a class's own bump it must
+// be sure of that class.
+TEST(TinyModel, ClassEvidenceTellsClassesThatDifferOnlyInTiming) {
+  std::vector<float> ws(64);
+  bbip::blob::ModelView v;
+  ASSERT_EQ(bbip::blob::verify(bbip::model::toy::kBlob, bbip::model::toy::kBlobSize, nullptr,
+                               ws.data(), ws.size(), &v),
+            bbip::blob::Status::kOk);
+  bbip::host::TrainedModel m = bbip::host::TrainedModel::from_view(v);
+  const int B = m.basis;
+  // o0 weights per class (5 basis functions), o1 flat; members vary by +-10 %.
+  const double rise[2][5] = {{0, 1, 0, 0, 0}, {0, 0, 0, 1, 0}};
+  for (int c = 0; c < 2; ++c) {
+    auto& e = m.ensembles[static_cast<std::size_t>(c)];
+    for (Eigen::Index j = 0; j < e.rows(); ++j) {
+      const double gain = 1.0 + 0.05 * static_cast<double>(j % 5 - 2);
+      for (int b = 0; b < B; ++b) {
+        e(j, 2 + b) = gain * rise[c][b];
+        e(j, 2 + B + b) = 0.01 * static_cast<double>(j % 3 - 1);
+      }
+    }
+  }
+  m.lda.coef.setZero();
+  m.lda.intercept = m.class_priors.array().log();
+  m.evidence_noise = Eigen::Matrix2d::Identity() * 1e-3;
+  const auto bytes = m.to_blob();
+
+  auto truth = [&](int c, double phase, int o) {
+    double acc = 0;
+    for (int b = 0; b < B; ++b) {
+      const double d = phase - m.basis_centres(b);
+      acc += std::exp(-d * d / (2 * m.basis_width)) * (o == 0 ? rise[c][b] : 0.0);
+    }
+    return acc;
+  };
+  for (const auto evidence :
+       {bbip::fw::ClassEvidence::kPriorPredictive, bbip::fw::ClassEvidence::kLda}) {
+    for (int cls = 0; cls < 2; ++cls) {
+      auto f = std::make_unique<Filter>();
+      bbip::fw::FilterConfig cfg;
+      cfg.class_evidence = evidence;
+      ASSERT_EQ(f->init(bytes.data(), bytes.size(), cfg), bbip::blob::Status::kOk);
+      // Demo speed: the class's mean phase velocity; stop at the top of the class's bump.
+      const double vel = m.phase_priors(cls, 2);
+      const int ticks = static_cast<int>(m.basis_centres(cls == 0 ? 1 : 3) / vel);
+      Filter::Output out;
+      for (int i = 0; i < ticks; ++i) {
+        const double phase = vel * i;
+        const float y[2] = {static_cast<float>(truth(cls, phase, 0)),
+                            static_cast<float>(truth(cls, phase, 1))};
+        ASSERT_EQ(f->tick(y, &out), bbip::fw::TickStatus::kUpdated);
+      }
+      const float own = out.class_probability[static_cast<std::size_t>(cls)];
+      std::printf("evidence %s, class k%d: p(own class) %.4f at phase %.3f\n",
+                  evidence == bbip::fw::ClassEvidence::kLda ? "lda" : "prior", cls, own, out.phase);
+      if (evidence == bbip::fw::ClassEvidence::kPriorPredictive) {
+        EXPECT_GT(own, 0.95f);
+      } else {
+        EXPECT_NEAR(own, static_cast<float>(m.class_priors(cls)), 1e-5f);
+      }
+    }
   }
 }
 

@@ -10,9 +10,12 @@
 //     `max_abs_observation` is rejected (predict-only, counted), never written into the state;
 //  2. predict every member of every class (also the unlikely ones): phase += phase velocity,
 //     process noise from the seeded generator, phase clipped to [0, 1];
-//  3. per class, the predicted observations, the innovation covariance S and the predictive
-//     likelihood of the frame; the class posterior of the frame from the model's reduced-rank LDA
-//     (the paper) and, weighted by FilterConfig::ensemble_evidence_weight, those likelihoods;
+//  3. per class, the predicted observations and the innovation covariance S; the class posterior
+//     of the frame (FilterConfig::class_evidence): by default the log prior plus the likelihood
+//     of the frame under the class's training demos, each read at its member's current phase
+//     (prior predictive; Gaussian with the model's evidence noise); or the paper's reduced-rank
+//     LDA of the frame;
+//     optionally low-passed over ticks (FilterConfig::class_smoothing_ticks);
 //  4. per class, a stochastic EnKF update of that sub-ensemble with the gain scaled by the class
 //     probability: x_j += p_c K_c (y + e_j - h(x_j)), e_j ~ N(0, R), K_c from the sub-ensemble;
 //     then phase clipped to [0, 1] and phase velocity to [0, 3 x the class's mean];
@@ -69,13 +72,28 @@ struct FilterLayout {
   static_assert(kEmax >= 2, "every class needs at least two members for a covariance");
 };
 
+// Where the class posterior of a frame comes from (docs/runtime.md, "Class evidence").
+enum class ClassEvidence : std::uint8_t {
+  // log pi_c + log N(y; m_c, C_c + N): m_c, C_c the mean and covariance over class c's members
+  // of the observed DoFs of their *training demo* (the blob's prior weights) at the member's
+  // *current* phase; N the model's evidence noise (ENOI; R for a format 1.0 blob). Knows where
+  // in the hug each class is, and is not moved by the updates it weights.
+  kPriorPredictive = 0,
+  // The paper (Sec. III-C): softmax of the reduced-rank LDA of the frame, one discriminant
+  // fitted to frames of every phase.
+  kLda = 1,
+};
+
 struct FilterConfig {
   std::uint64_t seed = 1;              // process and measurement noise stream
   float phase_lookahead_ticks = 0.0f;  // predict the response this many ticks ahead
-  // Class evidence of one frame: the model's LDA (the paper) plus this weight times the
-  // predictive log-likelihood of the frame under each sub-ensemble, N(y; mean h, S). 0 = the
-  // paper's LDA-only posterior; 1 (default) measured best (docs/results.md).
-  float ensemble_evidence_weight = 1.0f;
+  ClassEvidence class_evidence = ClassEvidence::kPriorPredictive;
+  // Time constant (ticks) of a first-order low-pass on the class probabilities: each update
+  // moves them a = 1 - exp(-1/tau) of the way to this frame's posterior. 0 = none (the paper's
+  // per-frame posterior, the default). The prior predictive evidence is sharp, so the blended
+  // command can jump when the posterior flips; docs/runtime.md has what smoothing costs and
+  // buys. Joint speed limits belong to the safety gate either way.
+  float class_smoothing_ticks = 0.0f;
   float max_abs_observation = 10.0f;  // |y| beyond this (m) is physically impossible: rejected
 };
 
@@ -139,10 +157,15 @@ class BlendedFilter {
     for (int b = 0; b < kB; ++b)
       centre_[b] = static_cast<Scalar>(view_.basis[static_cast<std::uint32_t>(b)]);
     inv_two_width_ = Scalar(1) / (Scalar(2) * static_cast<Scalar>(view_.basis[kB]));
+    const bool have_evidence_noise = !view_.evidence_noise.empty();
     for (int i = 0; i < kDo; ++i) {
       for (int j = 0; j < kDo; ++j) {
         R_[i][j] = static_cast<Scalar>(
             view_.measurement_noise(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j)));
+        N_[i][j] = have_evidence_noise
+                       ? static_cast<Scalar>(view_.evidence_noise(static_cast<std::uint32_t>(i),
+                                                                  static_cast<std::uint32_t>(j)))
+                       : R_[i][j];
       }
       lda_mean_[i] = static_cast<Scalar>(view_.lda_mean[static_cast<std::uint32_t>(i)]);
       for (int k = 0; k < kK; ++k) {
@@ -157,6 +180,8 @@ class BlendedFilter {
       }
       lda_b0_[c] = static_cast<Scalar>(view_.lda_intercept[static_cast<std::uint32_t>(c)]);
       prior_[c] = static_cast<Scalar>(view_.priors(static_cast<std::uint32_t>(c), 0));
+      // A zero prior (allowed by the verifier) rules the class out: a huge negative log, not -inf.
+      log_prior_[c] = prior_[c] > Scalar(0) ? detmath::log(prior_[c]) : Scalar(-1e30);
       // A hug only moves forward, and not much faster than the fastest demos: the phase
       // velocity is kept in [0, 3 x the class's mean demo velocity] after every update.
       vmax_[c] = Scalar(3) * static_cast<Scalar>(view_.priors(static_cast<std::uint32_t>(c), 3));
@@ -165,6 +190,11 @@ class BlendedFilter {
     q_sqrt_ = detmath::sqrt(static_cast<Scalar>(view_.process_noise(1, 1)));
     // Cholesky of R for the measurement perturbations (R is verified positive definite).
     cholesky(R_, Lr_);
+    smoothing_ = config_.class_smoothing_ticks > 0.0f;
+    smooth_a_ = smoothing_
+                    ? Scalar(1) - detmath::exp(Scalar(-1) /
+                                               static_cast<Scalar>(config_.class_smoothing_ticks))
+                    : Scalar(1);
     reset();
     initialised_ = true;
     return blob::Status::kOk;
@@ -286,49 +316,90 @@ class BlendedFilter {
     }
   }
 
+  // The class probabilities of this frame (FilterConfig::class_evidence); the prior predictive
+  // log-likelihoods come from innovation().
   void class_posterior(const Scalar* y) {
-    Scalar z[kK > 0 ? kK : 1] = {};
-    for (int k = 0; k < kK; ++k) {
-      Scalar acc = Scalar(0);
-      for (int i = 0; i < kDo; ++i)
-        acc += lda_w_[i][k] * (y[i] - lda_mean_[i]);
-      z[k] = acc;
-    }
     Scalar logit[kC];
-    for (int c = 0; c < kC; ++c) {
-      Scalar acc = lda_b0_[c];
-      for (int k = 0; k < kK; ++k)
-        acc += lda_b_[c][k] * z[k];
-      logit[c] = acc;
+    if (kC == 1) {
+      prob_[0] = Scalar(1);
+      return;
     }
-    // log p(c | y) = LDA logit + w log N(y; hmean_c, S_c) + const, normalised by a softmax.
-    const Scalar w = static_cast<Scalar>(config_.ensemble_evidence_weight);
-    Scalar top = Scalar(0);
-    for (int c = 0; c < kC; ++c) {
-      logit[c] += w * loglik_[c];
-      top = (c == 0 || logit[c] > top) ? logit[c] : top;
+    if (config_.class_evidence == ClassEvidence::kLda) {
+      Scalar z[kK > 0 ? kK : 1] = {};
+      for (int k = 0; k < kK; ++k) {
+        Scalar acc = Scalar(0);
+        for (int i = 0; i < kDo; ++i)
+          acc += lda_w_[i][k] * (y[i] - lda_mean_[i]);
+        z[k] = acc;
+      }
+      for (int c = 0; c < kC; ++c) {
+        Scalar acc = lda_b0_[c];
+        for (int k = 0; k < kK; ++k)
+          acc += lda_b_[c][k] * z[k];
+        logit[c] = acc;
+      }
+    } else {
+      for (int c = 0; c < kC; ++c)
+        logit[c] = log_prior_[c] + loglik_[c];
     }
+    Scalar top = logit[0];
+    for (int c = 1; c < kC; ++c)
+      top = logit[c] > top ? logit[c] : top;
     Scalar sum = Scalar(0);
     Scalar p[kC];
     for (int c = 0; c < kC; ++c) {
       p[c] = detmath::exp(logit[c] - top);
       sum += p[c];
     }
-    for (int c = 0; c < kC; ++c)
-      prob_[c] = p[c] / sum;
+    for (int c = 0; c < kC; ++c) {
+      const Scalar now = p[c] / sum;
+      prob_[c] = smoothing_ ? prob_[c] + smooth_a_ * (now - prob_[c]) : now;
+    }
   }
 
-  // Class c's predicted observations (HA, member-major, rows offset(c)..), their mean, the
-  // Cholesky factor of the innovation covariance S = HA^T HA / (n - 1) + R, and the predictive
-  // log-likelihood of y under N(hmean, S). False when the numbers are broken.
+  // log N(y; mean, A) + Do/2 log(2 pi), by the Cholesky factor of A. False on a zero or
+  // non-finite pivot (A >= the evidence or measurement noise > 0 in exact arithmetic).
+  static bool gaussian_loglik(const Scalar (&A)[kDo][kDo], const Scalar* mean, const Scalar* y,
+                              Scalar* out) {
+    Scalar Lo[kDo][kDo];
+    cholesky(A, Lo);
+    Scalar log_det = Scalar(0);
+    Scalar u[kDo];
+    Scalar quad = Scalar(0);
+    for (int o = 0; o < kDo; ++o) {
+      if (!(Lo[o][o] > Scalar(0)) || !finite(Lo[o][o])) return false;
+      log_det += detmath::log(Lo[o][o]);
+      Scalar acc = y[o] - mean[o];
+      for (int k = 0; k < o; ++k)
+        acc -= Lo[o][k] * u[k];
+      u[o] = acc / Lo[o][o];
+      quad += u[o] * u[o];
+    }
+    *out = Scalar(-0.5) * quad - log_det;
+    return finite(*out);
+  }
+
+  // Class c's predicted observations (HA, member-major, rows offset(c)..), their mean and the
+  // Cholesky factor of the innovation covariance S = HA^T HA / (n - 1) + R. With the prior
+  // predictive class evidence also loglik_[c] = log N(y; m, C + N) (up to a constant common to
+  // all classes): m and C the mean and covariance over the members j of the observed DoFs of
+  // member j's training demo (the blob's prior weights, read in place) at member j's current
+  // phase, the same basis values as its prediction. The spread of the members' phases is in C, so
+  // an unsure phase widens the class's prediction. G_ is the scratch for those (it is free until
+  // update_class). False when the numbers are broken.
   bool innovation(int c, const Scalar* y) {
     const int off = offset(c);
     const int n = members(c);
     const Scalar inv_n1 = Scalar(1) / static_cast<Scalar>(n - 1);
     const Scalar inv_n = Scalar(1) / static_cast<Scalar>(n);
+    const bool prior_evidence = kC > 1 && config_.class_evidence == ClassEvidence::kPriorPredictive;
+    const blob::ArrayView<float>& prior = view_.ensemble[c];
     Scalar* hmean = hmean_[c];
-    for (int o = 0; o < kDo; ++o)
+    Scalar pmean[kDo];
+    for (int o = 0; o < kDo; ++o) {
       hmean[o] = Scalar(0);
+      pmean[o] = Scalar(0);
+    }
     for (int j = 0; j < n; ++j) {
       const Scalar* x = X_[off + j];
       Scalar phi[kB];
@@ -340,6 +411,17 @@ class BlendedFilter {
           acc += phi[b] * w[b];
         H_[off + j][o] = acc;
         hmean[o] += acc;
+      }
+      if (prior_evidence) {
+        float w0[kDo * kB];
+        prior.copy_row(static_cast<std::uint32_t>(j), 2u, static_cast<std::uint32_t>(kDo * kB), w0);
+        for (int o = 0; o < kDo; ++o) {
+          Scalar acc = Scalar(0);
+          for (int b = 0; b < kB; ++b)
+            acc += phi[b] * static_cast<Scalar>(w0[o * kB + b]);
+          G_[j][o] = acc;
+          pmean[o] += acc;
+        }
       }
     }
     for (int o = 0; o < kDo; ++o)
@@ -359,24 +441,27 @@ class BlendedFilter {
       }
     }
     cholesky(Sm, Ls_[c]);
-    Scalar log_det = Scalar(0);
     for (int o = 0; o < kDo; ++o) {
       // S >= R > 0 in exact arithmetic; a zero pivot means the numbers are broken.
       if (!(Ls_[c][o][o] > Scalar(0)) || !finite(Ls_[c][o][o])) return false;
-      log_det += detmath::log(Ls_[c][o][o]);
     }
-    // -1/2 |L^-1 (y - hmean)|^2 - log det L (the 2 pi term is the same for every class).
-    Scalar u[kDo];
-    Scalar quad = Scalar(0);
-    for (int o = 0; o < kDo; ++o) {
-      Scalar acc = y[o] - hmean[o];
-      for (int m = 0; m < o; ++m)
-        acc -= Ls_[c][o][m] * u[m];
-      u[o] = acc / Ls_[c][o][o];
-      quad += u[o] * u[o];
+    if (!prior_evidence) return true;
+    for (int o = 0; o < kDo; ++o)
+      pmean[o] *= inv_n;
+    for (int j = 0; j < n; ++j) {
+      for (int o = 0; o < kDo; ++o)
+        G_[j][o] -= pmean[o];
     }
-    loglik_[c] = Scalar(-0.5) * quad - log_det;
-    return finite(loglik_[c]);
+    for (int a = 0; a < kDo; ++a) {
+      for (int b = 0; b <= a; ++b) {
+        Scalar acc = Scalar(0);
+        for (int j = 0; j < n; ++j)
+          acc += G_[j][a] * G_[j][b];
+        Sm[a][b] = acc * inv_n1 + N_[a][b];
+        Sm[b][a] = Sm[a][b];
+      }
+    }
+    return gaussian_loglik(Sm, pmean, y, &loglik_[c]);
   }
 
   // The EnKF update of class c's sub-ensemble, scaled by its class probability (innovation()
@@ -530,8 +615,8 @@ class BlendedFilter {
   Scalar H_[kE][kDo];
   Scalar hmean_[kC][kDo];
   Scalar Ls_[kC][kDo][kDo];
-  Scalar loglik_[kC];
-  Scalar G_[kEmax][kDo];
+  Scalar loglik_[kC] = {};  // class evidence of this frame (prior predictive)
+  Scalar G_[kEmax][kDo];    // update gains; scratch of the class evidence before that
   Scalar P_[kDo][kS];
   Scalar xmean_[kS];
   Scalar dx_[kS];
@@ -541,11 +626,15 @@ class BlendedFilter {
   Scalar inv_two_width_ = Scalar(0);
   Scalar R_[kDo][kDo];
   Scalar Lr_[kDo][kDo];
+  Scalar N_[kDo][kDo];  // evidence noise
   Scalar lda_mean_[kDo];
   Scalar lda_w_[kDo][kK > 0 ? kK : 1];
   Scalar lda_b_[kC][kK > 0 ? kK : 1];
   Scalar lda_b0_[kC];
   Scalar prior_[kC];
+  Scalar log_prior_[kC];
+  bool smoothing_ = false;       // class probability low-pass on
+  Scalar smooth_a_ = Scalar(1);  // its step
   Scalar vmax_[kC];
   Scalar prob_[kC];
   Scalar q_sqrt_ = Scalar(0);

@@ -1,0 +1,94 @@
+#!/usr/bin/python3
+"""How fast the commanded joints move: peak joint speed against the URDF's velocity limits.
+
+Reads a directory of per-tick CSVs, either `bbip eval` traces (columns `<method>:<joint>`, one
+row per 120 Hz frame, `truth:` the demonstrated robot) or `bbip replay` outputs (columns named
+by the joints). For every trajectory: the largest |dq/dt| / limit over joints and ticks (finite
+differences at 120 Hz), and the fraction of ticks where some joint is over its limit. Prints
+the median and the maximum of the first over the files, and the mean of the second.
+
+  command_speed.py out/eval/traces
+  command_speed.py out/replay_dir [more dirs...] [--label NAME]   # NAME: one row for them all
+  command_speed.py out/eval/traces --max-peak truth=1.0   # exit 1 if the truth ever exceeds
+
+Speeds are finite differences of the CSV values; eval traces carry 6 decimals of radians.
+"""
+import argparse
+import csv
+import glob
+import os
+import sys
+import xml.etree.ElementTree as ET
+
+import numpy as np
+
+RATE_HZ = 120.0
+
+
+def urdf_limits(path):
+    limits = {}
+    for joint in ET.parse(path).getroot().iter("joint"):
+        lim = joint.find("limit")
+        if lim is not None and lim.get("velocity") is not None:
+            limits[joint.get("name")] = float(lim.get("velocity"))
+    return limits
+
+
+def read(path):
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    header = rows[0]
+    data = np.array([[float(x) for x in r] for r in rows[1:] if r], dtype=float)
+    return header, data
+
+
+def main():
+    here = os.path.dirname(os.path.abspath(__file__))
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("dirs", nargs="+")
+    ap.add_argument("--label", help="one row for all replay directories, under this name")
+    ap.add_argument("--max-peak", action="append", default=[], metavar="METHOD=RATIO",
+                    help="fail when METHOD's largest speed / limit exceeds RATIO")
+    ap.add_argument("--urdf", default=os.path.join(here, "..", "robots", "bbip_dual_arm",
+                                                   "robot.urdf"))
+    args = ap.parse_args()
+    limits = urdf_limits(args.urdf)
+    peaks, over = {}, {}
+    for d in args.dirs:
+        files = sorted(glob.glob(os.path.join(d, "*.csv")))
+        if not files:
+            sys.exit(f"command_speed: no CSV files in {d}")
+        for f in files:
+            header, data = read(f)
+            groups = {}
+            for i, h in enumerate(header):
+                method, _, joint = h.rpartition(":")
+                if joint in limits:
+                    name = method or args.label or os.path.basename(os.path.normpath(d))
+                    groups.setdefault(name, []).append((i, limits[joint]))
+            for method, cols in groups.items():
+                q = data[:, [i for i, _ in cols]]
+                lim = np.array([v for _, v in cols])
+                ratio = np.abs(np.diff(q, axis=0)) * RATE_HZ / lim
+                peaks.setdefault(method, []).append(ratio.max())
+                over.setdefault(method, []).append((ratio > 1.0).any(axis=1).mean())
+    print("| trajectory | files | peak speed / limit, median | max | ticks over a limit |")
+    print("| --- | --- | --- | --- | --- |")
+    for m in peaks:
+        p = np.array(peaks[m])
+        print(f"| {m} | {len(p)} | {np.median(p):.2f} | {p.max():.2f} | "
+              f"{100 * np.mean(over[m]):.1f} % |")
+    failed = False
+    for spec in args.max_peak:
+        method, _, bound = spec.partition("=")
+        if method not in peaks:
+            sys.exit(f"command_speed: no trajectory {method!r}")
+        worst = max(peaks[method])
+        if worst > float(bound):
+            print(f"command_speed: {method} reaches {worst:.4f} x its limit (bound {bound})")
+            failed = True
+    sys.exit(1 if failed else 0)
+
+
+if __name__ == "__main__":
+    main()
