@@ -42,6 +42,55 @@ def read(path):
     return header, data
 
 
+def trajectory_speeds(header, data, limits, label):
+    """Per trajectory in one CSV (`<method>:<joint>` columns, or plain joint names under
+    `label`): (largest |dq/dt| / limit, fraction of ticks with some joint over its limit)."""
+    groups = {}
+    for i, h in enumerate(header):
+        method, _, joint = h.rpartition(":")
+        if joint in limits:
+            groups.setdefault(method or label, []).append((i, limits[joint]))
+    out = {}
+    for method, cols in groups.items():
+        q = data[:, [i for i, _ in cols]]
+        lim = np.array([v for _, v in cols])
+        ratio = np.abs(np.diff(q, axis=0)) * RATE_HZ / lim
+        out[method] = (float(ratio.max()), float((ratio > 1.0).any(axis=1).mean()))
+    return out
+
+
+def summarise(peaks, over):
+    """{trajectory: {files, peak_over_limit_median, peak_over_limit_max, ticks_over_limit}}."""
+    return {m: {"files": len(peaks[m]),
+                "peak_over_limit_median": float(np.median(peaks[m])),
+                "peak_over_limit_max": float(np.max(peaks[m])),
+                "ticks_over_limit": float(np.mean(over[m]))} for m in peaks}
+
+
+def speeds_of_dirs(dirs, limits, label=None):
+    peaks, over = {}, {}
+    for d in dirs:
+        files = sorted(glob.glob(os.path.join(d, "*.csv")))
+        if not files:
+            raise FileNotFoundError(f"no CSV files in {d}")
+        for f in files:
+            header, data = read(f)
+            name = label or os.path.basename(os.path.normpath(d))
+            for m, (p, o) in trajectory_speeds(header, data, limits, name).items():
+                peaks.setdefault(m, []).append(p)
+                over.setdefault(m, []).append(o)
+    return summarise(peaks, over)
+
+
+def markdown(table):
+    lines = ["| trajectory | files | peak speed / limit, median | max | ticks over a limit |",
+             "| --- | --- | --- | --- | --- |"]
+    for m, r in table.items():
+        lines.append(f"| {m} | {r['files']} | {r['peak_over_limit_median']:.2f} | "
+                     f"{r['peak_over_limit_max']:.2f} | {100 * r['ticks_over_limit']:.1f} % |")
+    return "\n".join(lines)
+
+
 def main():
     here = os.path.dirname(os.path.abspath(__file__))
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -53,37 +102,17 @@ def main():
                                                    "robot.urdf"))
     args = ap.parse_args()
     limits = urdf_limits(args.urdf)
-    peaks, over = {}, {}
-    for d in args.dirs:
-        files = sorted(glob.glob(os.path.join(d, "*.csv")))
-        if not files:
-            sys.exit(f"command_speed: no CSV files in {d}")
-        for f in files:
-            header, data = read(f)
-            groups = {}
-            for i, h in enumerate(header):
-                method, _, joint = h.rpartition(":")
-                if joint in limits:
-                    name = method or args.label or os.path.basename(os.path.normpath(d))
-                    groups.setdefault(name, []).append((i, limits[joint]))
-            for method, cols in groups.items():
-                q = data[:, [i for i, _ in cols]]
-                lim = np.array([v for _, v in cols])
-                ratio = np.abs(np.diff(q, axis=0)) * RATE_HZ / lim
-                peaks.setdefault(method, []).append(ratio.max())
-                over.setdefault(method, []).append((ratio > 1.0).any(axis=1).mean())
-    print("| trajectory | files | peak speed / limit, median | max | ticks over a limit |")
-    print("| --- | --- | --- | --- | --- |")
-    for m in peaks:
-        p = np.array(peaks[m])
-        print(f"| {m} | {len(p)} | {np.median(p):.2f} | {p.max():.2f} | "
-              f"{100 * np.mean(over[m]):.1f} % |")
+    try:
+        table = speeds_of_dirs(args.dirs, limits, args.label)
+    except FileNotFoundError as e:
+        sys.exit(f"command_speed: {e}")
+    print(markdown(table))
     failed = False
     for spec in args.max_peak:
         method, _, bound = spec.partition("=")
-        if method not in peaks:
+        if method not in table:
             sys.exit(f"command_speed: no trajectory {method!r}")
-        worst = max(peaks[method])
+        worst = table[method]["peak_over_limit_max"]
         if worst > float(bound):
             print(f"command_speed: {method} reaches {worst:.4f} x its limit (bound {bound})")
             failed = True

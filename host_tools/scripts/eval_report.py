@@ -13,6 +13,10 @@ trajectory in the LDA plane over the class distributions) and fig5_lag.png (pape
 method, the summed Pearson correlation between each of the person's hand heights and the same-side
 robot end-effector height, as a function of the lag applied to the robot, averaged over the
 switching demos).
+
+Command speed (with --urdf): over the switching traces, each method's largest commanded joint
+speed as a multiple of the URDF's velocity limit, and the share of ticks over a limit
+(command_speed.py beside this script; the safety gate has to limit what the methods command).
 """
 import argparse
 import csv
@@ -24,6 +28,8 @@ from collections import defaultdict
 
 import numpy as np
 from scipy import stats
+
+import command_speed
 
 ORDER = ["B-BIP", "B-BIP-paper", "BIP", "ProMP", "LSTM"]
 
@@ -69,6 +75,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--eval", required=True)
     ap.add_argument("--no-figures", action="store_true")
+    ap.add_argument("--urdf", help="the robot's URDF: report commanded joint speeds")
     a = ap.parse_args()
     per, tenths = load_per_demo(os.path.join(a.eval, "per_demo.csv"))
     methods = [m for m in ORDER if m in per] + [m for m in per if m not in ORDER]
@@ -112,6 +119,10 @@ def main():
     lag = None if a.no_figures else figures(a.eval, methods)
     if lag:
         results["lag"] = lag
+    traces = os.path.join(a.eval, "traces")
+    if a.urdf and glob.glob(os.path.join(traces, "*.csv")):
+        results["command_speed"] = command_speed.speeds_of_dirs(
+            [traces], command_speed.urdf_limits(a.urdf))
     with open(os.path.join(a.eval, "results.json"), "w") as f:
         json.dump(results, f, indent=2)
     write_markdown(a.eval, results, methods, names)
@@ -167,6 +178,13 @@ def write_markdown(out, results, methods, names):
         lines.append("|---|---|---|")
         for m, e in results["lag"].items():
             lines.append(f"| {m} | {e['lag_s']:.3f} | {e['correlation']:.3f} |")
+        lines.append("")
+    if "command_speed" in results:
+        lines.append("Commanded joint speed over the switching demos: per trajectory, the "
+                     "largest |dq/dt| as a multiple of the URDF velocity limit (median and "
+                     "maximum over demos), and the share of ticks with a joint over its limit.")
+        lines.append("")
+        lines.append(command_speed.markdown(results["command_speed"]))
         lines.append("")
     with open(os.path.join(out, "results.md"), "w") as f:
         f.write("\n".join(lines))

@@ -469,7 +469,8 @@ int run_eval(const EvalOptions& opt) {
   }
   std::printf("  predictions done in %.0f s; writing the report\n", seconds_since(t0));
   const std::string cmd = "/usr/bin/python3 " + quote(script_path("eval_report.py")) + " --eval " +
-                          quote(opt.out) + (opt.figures ? "" : " --no-figures");
+                          quote(opt.out) + (opt.figures ? "" : " --no-figures") +
+                          (cfg.robot.urdf.empty() ? "" : " --urdf " + quote(cfg.robot.urdf));
   if (run_command(cmd) != 0) throw std::runtime_error("eval: the report script failed");
   std::printf("bbip eval: done in %.0f s; see %s\n", seconds_since(t0),
               (opt.out / "results.md").string().c_str());

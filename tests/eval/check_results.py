@@ -16,6 +16,9 @@ def main():
     ap.add_argument("--sets", required=True)
     ap.add_argument("--figures", default="")
     ap.add_argument("--bbip-beats-bip", default="", help="a set where B-BIP's MSE must be lower")
+    ap.add_argument("--command-speed", action="store_true",
+                    help="results.json reports commanded joint speeds for every method, and the "
+                         "demonstrated robot's stay within the URDF limits")
     a = ap.parse_args()
     errors = []
     r = json.load(open(os.path.join(a.out, "results.json")))
@@ -45,6 +48,20 @@ def main():
         b, p = r["methods"]["B-BIP"][s]["mse"], r["methods"]["BIP"][s]["mse"]
         if not b < p:
             errors.append(f"{s}: B-BIP {b} is not below BIP {p}")
+    if a.command_speed:
+        cs = r.get("command_speed", {})
+        for m in ["truth"] + a.methods.split(","):
+            e = cs.get(m)
+            if e is None:
+                errors.append(f"command_speed: {m} missing")
+            elif not (e["files"] > 0 and math.isfinite(e["peak_over_limit_max"])):
+                errors.append(f"command_speed: {m}: {e}")
+        # 1e-3: the traces carry 6 decimals of radians.
+        if "truth" in cs and cs["truth"]["peak_over_limit_max"] > 1.001:
+            errors.append(f"command_speed: the demonstrated robot reaches "
+                          f"{cs['truth']['peak_over_limit_max']:.4f} x a URDF limit")
+        if "Commanded joint speed" not in md:
+            errors.append("results.md has no command speed table")
     if errors:
         print("\n".join(errors))
         sys.exit(1)
