@@ -63,6 +63,14 @@ constexpr Known kKnown[] = {
     {tag::kEvidenceNoise, ElementType::kFloat32, false, false},
 };
 
+// Index in kKnown of a known tag (callers pass only tags from the table).
+std::size_t known_index(std::uint32_t t) {
+  std::size_t k = 0;
+  while (kKnown[k].tag != t)
+    ++k;
+  return k;
+}
+
 const Known* find_known(std::uint32_t t) {
   for (const auto& k : kKnown) {
     if (k.tag == t) return &k;
@@ -306,12 +314,8 @@ Status verify(const std::uint8_t* data, std::size_t size, const Expected* expect
   for (std::uint32_t c = 0; c < d.classes; ++c) {
     if (!have_ensemble[c]) return fail(Status::kMissingSection, diag, tag::kEnsemble, c);
   }
-  auto entry = [&](std::uint32_t t) -> const Entry& {
-    std::size_t k = 0;
-    while (kKnown[k].tag != t)
-      ++k;
-    return found[k];
-  };
+  auto entry = [&](std::uint32_t t) -> const Entry& { return found[known_index(t)]; };
+  auto has = [&](std::uint32_t t) { return have[known_index(t)]; };
   auto shape = [&](std::uint32_t t, std::uint32_t rows, std::uint32_t cols) {
     const Entry& e = entry(t);
     return e.rows == rows && e.cols == cols;
@@ -356,12 +360,6 @@ Status verify(const std::uint8_t* data, std::size_t size, const Expected* expect
   for (const auto& s : shapes) {
     if (!shape(s.t, s.rows, s.cols)) return fail(Status::kInconsistentDims, diag, s.t);
   }
-  auto has = [&](std::uint32_t t) {
-    std::size_t i = 0;
-    while (kKnown[i].tag != t)
-      ++i;
-    return have[i];
-  };
   const bool have_evidence_noise = has(tag::kEvidenceNoise);
   if (have_evidence_noise && !shape(tag::kEvidenceNoise, Do, Do)) {
     return fail(Status::kInconsistentDims, diag, tag::kEvidenceNoise);

@@ -37,6 +37,14 @@ const bbip::host::Demo& demo() {
   return d;
 }
 
+// The default model on the host, to derive variants of it.
+bbip::host::TrainedModel default_model() {
+  std::vector<float> ws(blob::verify_workspace_floats(Dims::kObserved));
+  blob::ModelView v;
+  EXPECT_EQ(blob::verify(kBlob, kBlobSize, nullptr, ws.data(), ws.size(), &v), blob::Status::kOk);
+  return bbip::host::TrainedModel::from_view(v);
+}
+
 template <typename F>
 std::unique_ptr<F> make(const bbip::fw::FilterConfig& cfg = {}) {
   auto f = std::make_unique<F>();
@@ -213,12 +221,7 @@ TEST(Runtime, PlainBipIsTheOneClassCaseOfTheSameCode) {
 
 TEST(Runtime, CollapsedEnsembleStaysHealthy) {
   // Every member identical: the innovation covariance is R alone; the filter must stay finite.
-  bbip::host::TrainedModel m = bbip::host::TrainedModel::from_view([] {
-    static std::vector<float> ws(81);
-    static blob::ModelView v;
-    blob::verify(kBlob, kBlobSize, nullptr, ws.data(), ws.size(), &v);
-    return v;
-  }());
+  bbip::host::TrainedModel m = default_model();
   for (auto& e : m.ensembles) {
     for (Eigen::Index r = 1; r < e.rows(); ++r)
       e.row(r) = e.row(0);
@@ -240,13 +243,10 @@ TEST(Runtime, CollapsedEnsembleStaysHealthy) {
 // frame noise: bit for bit the same as a blob whose ENOI is R. The default model's own ENOI (the
 // uninflated residual) gives other probabilities.
 TEST(Runtime, BlobWithoutEvidenceNoiseUsesR) {
-  static std::vector<float> ws(81);
-  static blob::ModelView v;
-  ASSERT_EQ(blob::verify(kBlob, kBlobSize, nullptr, ws.data(), ws.size(), &v), blob::Status::kOk);
-  ASSERT_FALSE(v.evidence_noise.empty());
-  bbip::host::TrainedModel without = bbip::host::TrainedModel::from_view(v);
+  bbip::host::TrainedModel without = default_model();
+  ASSERT_GT(without.evidence_noise.size(), 0);
   without.evidence_noise.resize(0, 0);
-  bbip::host::TrainedModel with_r = bbip::host::TrainedModel::from_view(v);
+  bbip::host::TrainedModel with_r = default_model();
   with_r.evidence_noise = with_r.measurement_noise;
   const auto a = without.to_blob(), b = with_r.to_blob();
   auto fa = std::make_unique<Filter>(), fb = std::make_unique<Filter>();

@@ -190,6 +190,7 @@ class BlendedFilter {
     q_sqrt_ = detmath::sqrt(static_cast<Scalar>(view_.process_noise(1, 1)));
     // Cholesky of R for the measurement perturbations (R is verified positive definite).
     cholesky(R_, Lr_);
+    prior_evidence_ = kC > 1 && config_.class_evidence == ClassEvidence::kPriorPredictive;
     smoothing_ = config_.class_smoothing_ticks > 0.0f;
     smooth_a_ = smoothing_
                     ? Scalar(1) - detmath::exp(Scalar(-1) /
@@ -362,12 +363,11 @@ class BlendedFilter {
   static bool gaussian_loglik(const Scalar (&A)[kDo][kDo], const Scalar* mean, const Scalar* y,
                               Scalar* out) {
     Scalar Lo[kDo][kDo];
-    cholesky(A, Lo);
+    if (!cholesky_positive(A, Lo)) return false;
     Scalar log_det = Scalar(0);
     Scalar u[kDo];
     Scalar quad = Scalar(0);
     for (int o = 0; o < kDo; ++o) {
-      if (!(Lo[o][o] > Scalar(0)) || !finite(Lo[o][o])) return false;
       log_det += detmath::log(Lo[o][o]);
       Scalar acc = y[o] - mean[o];
       for (int k = 0; k < o; ++k)
@@ -377,6 +377,39 @@ class BlendedFilter {
     }
     *out = Scalar(-0.5) * quad - log_det;
     return finite(*out);
+  }
+
+  // Cholesky factor of A (>= a noise matrix > 0 in exact arithmetic); false on a zero or
+  // non-finite pivot, which means the numbers are broken.
+  static bool cholesky_positive(const Scalar (&A)[kDo][kDo], Scalar (&Lo)[kDo][kDo]) {
+    cholesky(A, Lo);
+    for (int o = 0; o < kDo; ++o) {
+      if (!(Lo[o][o] > Scalar(0)) || !finite(Lo[o][o])) return false;
+    }
+    return true;
+  }
+
+  // rows[0..n) hold n samples of the observed DoFs and `mean` their sum: makes `mean` the mean,
+  // the rows the deviations from it, and out = sum_j dev_j dev_j^T / (n - 1) + add.
+  static void centred_covariance(Scalar (*rows)[kDo], int n, Scalar* mean,
+                                 const Scalar (&add)[kDo][kDo], Scalar (&out)[kDo][kDo]) {
+    const Scalar inv_n1 = Scalar(1) / static_cast<Scalar>(n - 1);
+    const Scalar inv_n = Scalar(1) / static_cast<Scalar>(n);
+    for (int o = 0; o < kDo; ++o)
+      mean[o] *= inv_n;
+    for (int j = 0; j < n; ++j) {
+      for (int o = 0; o < kDo; ++o)
+        rows[j][o] -= mean[o];
+    }
+    for (int a = 0; a < kDo; ++a) {
+      for (int b = 0; b <= a; ++b) {
+        Scalar acc = Scalar(0);
+        for (int j = 0; j < n; ++j)
+          acc += rows[j][a] * rows[j][b];
+        out[a][b] = acc * inv_n1 + add[a][b];
+        out[b][a] = out[a][b];
+      }
+    }
   }
 
   // Class c's predicted observations (HA, member-major, rows offset(c)..), their mean and the
@@ -390,9 +423,6 @@ class BlendedFilter {
   bool innovation(int c, const Scalar* y) {
     const int off = offset(c);
     const int n = members(c);
-    const Scalar inv_n1 = Scalar(1) / static_cast<Scalar>(n - 1);
-    const Scalar inv_n = Scalar(1) / static_cast<Scalar>(n);
-    const bool prior_evidence = kC > 1 && config_.class_evidence == ClassEvidence::kPriorPredictive;
     const blob::ArrayView<float>& prior = view_.ensemble[c];
     Scalar* hmean = hmean_[c];
     Scalar pmean[kDo];
@@ -412,7 +442,7 @@ class BlendedFilter {
         H_[off + j][o] = acc;
         hmean[o] += acc;
       }
-      if (prior_evidence) {
+      if (prior_evidence_) {
         float w0[kDo * kB];
         prior.copy_row(static_cast<std::uint32_t>(j), 2u, static_cast<std::uint32_t>(kDo * kB), w0);
         for (int o = 0; o < kDo; ++o) {
@@ -424,43 +454,11 @@ class BlendedFilter {
         }
       }
     }
-    for (int o = 0; o < kDo; ++o)
-      hmean[o] *= inv_n;
-    for (int j = 0; j < n; ++j) {
-      for (int o = 0; o < kDo; ++o)
-        H_[off + j][o] -= hmean[o];  // HA
-    }
     Scalar Sm[kDo][kDo];
-    for (int a = 0; a < kDo; ++a) {
-      for (int b = 0; b <= a; ++b) {
-        Scalar acc = Scalar(0);
-        for (int j = 0; j < n; ++j)
-          acc += H_[off + j][a] * H_[off + j][b];
-        Sm[a][b] = acc * inv_n1 + R_[a][b];
-        Sm[b][a] = Sm[a][b];
-      }
-    }
-    cholesky(Sm, Ls_[c]);
-    for (int o = 0; o < kDo; ++o) {
-      // S >= R > 0 in exact arithmetic; a zero pivot means the numbers are broken.
-      if (!(Ls_[c][o][o] > Scalar(0)) || !finite(Ls_[c][o][o])) return false;
-    }
-    if (!prior_evidence) return true;
-    for (int o = 0; o < kDo; ++o)
-      pmean[o] *= inv_n;
-    for (int j = 0; j < n; ++j) {
-      for (int o = 0; o < kDo; ++o)
-        G_[j][o] -= pmean[o];
-    }
-    for (int a = 0; a < kDo; ++a) {
-      for (int b = 0; b <= a; ++b) {
-        Scalar acc = Scalar(0);
-        for (int j = 0; j < n; ++j)
-          acc += G_[j][a] * G_[j][b];
-        Sm[a][b] = acc * inv_n1 + N_[a][b];
-        Sm[b][a] = Sm[a][b];
-      }
-    }
+    centred_covariance(H_ + off, n, hmean, R_, Sm);  // H_ rows become HA
+    if (!cholesky_positive(Sm, Ls_[c])) return false;
+    if (!prior_evidence_) return true;
+    centred_covariance(G_, n, pmean, N_, Sm);
     return gaussian_loglik(Sm, pmean, y, &loglik_[c]);
   }
 
@@ -633,6 +631,7 @@ class BlendedFilter {
   Scalar lda_b0_[kC];
   Scalar prior_[kC];
   Scalar log_prior_[kC];
+  bool prior_evidence_ = false;  // the class evidence is the prior predictive (C > 1)
   bool smoothing_ = false;       // class probability low-pass on
   Scalar smooth_a_ = Scalar(1);  // its step
   Scalar vmax_[kC];
