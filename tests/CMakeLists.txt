@@ -160,7 +160,7 @@ add_test(NAME eval.other_dimensions
           ${CMAKE_CURRENT_SOURCE_DIR}/eval/check_results.py)
 # The reduced evaluation of the hug benchmark: 2 people x 6 demos per class, 4 switching demos.
 add_test(NAME eval.reduced_hug
-  COMMAND sh -c "set -e; rm -rf \"$1\"; \"$0\" synth --out \"$1/ds\" --participants 3 --demos-per-class 6 --switching-demos 4 > /dev/null; \"$0\" eval --data \"$1/ds\" --out \"$1/out\" --lstm-epochs 2; /usr/bin/python3 \"$2\" \"$1/out\" --methods B-BIP,BIP,ProMP,LSTM --sets non_switching,switching,left_high_to_right_high,right_high_to_left_high --figures fig5_lag.png,fig6_switching.png --command-speed"
+  COMMAND sh -c "set -e; rm -rf \"$1\"; \"$0\" synth --out \"$1/ds\" --participants 3 --demos-per-class 6 --switching-demos 4 --unswitched \"$1/twins\" > /dev/null; \"$0\" eval --data \"$1/ds\" --out \"$1/out\" --lstm-epochs 2; /usr/bin/python3 \"$2\" \"$1/out\" --methods B-BIP,BIP,ProMP,LSTM --sets non_switching,switching,left_high_to_right_high,right_high_to_left_high --figures fig5_lag.png,fig6_switching.png --command-speed"
           $<TARGET_FILE:bbip> ${_eval}/reduced_hug ${CMAKE_CURRENT_SOURCE_DIR}/eval/check_results.py)
 set_tests_properties(eval.other_dimensions eval.reduced_hug PROPERTIES LABELS eval TIMEOUT 900
   RUN_SERIAL TRUE)
@@ -170,3 +170,10 @@ add_test(NAME eval.command_speed
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/host_tools/scripts/command_speed.py
           ${_eval}/reduced_hug/out/traces --max-peak truth=1.001)
 set_tests_properties(eval.command_speed PROPERTIES LABELS eval DEPENDS eval.reduced_hug)
+# The information floor of the reduced run's switching demos (their unswitched twins): it grows
+# with the marker deviation that counts as seen, and every method's MSE lies above it.
+add_test(NAME eval.switch_bound
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/host_tools/scripts/switch_bound.py
+          --data ${_eval}/reduced_hug/ds --unswitched ${_eval}/reduced_hug/twins
+          --eval ${_eval}/reduced_hug/out --json ${_eval}/reduced_hug/switch_bound.json --check)
+set_tests_properties(eval.switch_bound PROPERTIES LABELS eval DEPENDS eval.reduced_hug)

@@ -299,6 +299,9 @@ int main(int argc, char** argv) {
                 "fraction of non-switching demos with an injected marker glitch")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
+  s->add_option("--unswitched", synth.unswitched_out,
+                "also write each switching demo's twin without the switch here (same person and "
+                "noise; for host_tools/scripts/switch_bound.py)");
   s->add_option("--config", synth_config, "model config naming the robot (default: hug_default)");
 
   std::string data_dir, data_config;

@@ -296,50 +296,17 @@ GeneratedDemo HugSimulator::generate(std::uint64_t seed, const std::string& stre
     }
     const bool glitch = allow_glitch && r.uniform() < outlier_fraction;
 
-    const int frames = static_cast<int>(std::lround(duration * rate_hz_)) + 1;
-    GeneratedDemo out;
-    out.table.resize(frames, 1 + 9 + 14);
-    double min_clear = 1e9;
-    double max_ratio = 0.0;
-    Q7 prev_l = Q7::Zero(), prev_r = Q7::Zero();
-    fw::ChainFrames<double, 7> fl, fr;
-    // The placement a hand is committed to, and its rate: it follows the perceived placement
-    // through a critically damped second-order response, so a change of mind moves the hand
-    // like a reach (about 0.6 s, peak speed ~1 m/s for 35 cm), not in one frame.
-    double committed[2][kPlacements] = {}, committed_rate[2][kPlacements] = {};
-    for (int i = 0; i < frames; ++i) {
-      const double t = static_cast<double>(i) / rate_hz_;
-      Q7 ql, qr;
-      plan.q(t, ql, qr);
-      // Arm-arm clearance on the commanded configuration.
-      fw::forward_kinematics(left_, ql, fl);
-      fw::forward_kinematics(right_, qr, fr);
-      for (const auto& cl : left_caps_) {
-        V3 a1, b1;
-        fw::capsule_in_root(fl, cl, a1, b1);
-        for (const auto& cr : right_caps_) {
-          V3 a2, b2;
-          fw::capsule_in_root(fr, cr, a2, b2);
-          min_clear = std::min(min_clear, capsule_clearance(a1, b1, cl.radius, a2, b2, cr.radius));
-        }
-      }
-      if (i > 0) {
-        for (int j = 0; j < 7; ++j) {
-          const auto uj = static_cast<std::size_t>(j);
-          max_ratio = std::max(max_ratio,
-                               std::abs(ql(j) - prev_l(j)) * rate_hz_ / left_.limit[uj].velocity);
-          max_ratio = std::max(max_ratio,
-                               std::abs(qr(j) - prev_r(j)) * rate_hz_ / right_.limit[uj].velocity);
-        }
-      }
-      prev_l = ql;
-      prev_r = qr;
-
+    // The person at frame i, responding to robot plan `pl` (the real one, or its unswitched
+    // twin); `committed`/`committed_rate` carry the hands' commitment from frame to frame.
+    auto person_frame = [&](const RobotPlan& pl, double t, int i,
+                            double(&committed)[2][kPlacements],
+                            double(&committed_rate)[2][kPlacements], const double(&noise)[9],
+                            double(&obs)[9]) {
       // The person responds to where the robot was `lag` seconds ago.
       const double tl = t - lag;
       Q7 lql, lqr;
-      plan.q(tl, lql, lqr);
-      const double s = std::pow(plan.sigma(tl), person.gamma);
+      pl.q(tl, lql, lqr);
+      const double s = std::pow(pl.sigma(tl), person.gamma);
       const double zl = fw::tip_position(left_, lql)(2);
       const double zr = fw::tip_position(right_, lqr)(2);
       const double span = wrap_z_high_ - wrap_z_low_;
@@ -388,11 +355,76 @@ GeneratedDemo HugSimulator::generate(std::uint64_t seed, const std::string& stre
       const V3 head(xc - 1.3 * person.lean * s, yc + person.head_side * (raised[0] - raised[1]) * s,
                     kFloorZ + person.height + 0.03 - 0.05 * s);
 
-      double obs[9] = {head(0),     head(1),     head(2),     wrist[0](0), wrist[0](1),
-                       wrist[0](2), wrist[1](0), wrist[1](1), wrist[1](2)};
-      for (int k = 0; k < 9; ++k) {
-        obs[k] += wob_a[k] * std::sin(2.0 * kPi * wob_f[k] * t + wob_p[k]);
-        obs[k] += r.normal(0.001);  // motion-capture noise, 1 mm
+      const double clean[9] = {head(0),     head(1),     head(2),     wrist[0](0), wrist[0](1),
+                               wrist[0](2), wrist[1](0), wrist[1](1), wrist[1](2)};
+      for (int k = 0; k < 9; ++k)
+        obs[k] = clean[k] + wob_a[k] * std::sin(2.0 * kPi * wob_f[k] * t + wob_p[k]) + noise[k];
+    };
+    const int frames = static_cast<int>(std::lround(duration * rate_hz_)) + 1;
+    GeneratedDemo out;
+    out.table.resize(frames, 1 + 9 + 14);
+    // A switching demo's twin: the same draws, noise and person, with the robot never switching
+    // (RobotPlan::switching off). Written only on request (SynthOptions::unswitched_out).
+    RobotPlan unswitched = plan;
+    unswitched.switching = false;
+    Eigen::MatrixXd twin;
+    if (plan.switching) twin.resize(frames, 1 + 9 + 14);
+    double twin_committed[2][kPlacements] = {}, twin_committed_rate[2][kPlacements] = {};
+    double min_clear = 1e9;
+    double max_ratio = 0.0;
+    Q7 prev_l = Q7::Zero(), prev_r = Q7::Zero();
+    fw::ChainFrames<double, 7> fl, fr;
+    // The placement a hand is committed to, and its rate: it follows the perceived placement
+    // through a critically damped second-order response, so a change of mind moves the hand
+    // like a reach (about 0.6 s, peak speed ~1 m/s for 35 cm), not in one frame.
+    double committed[2][kPlacements] = {}, committed_rate[2][kPlacements] = {};
+    for (int i = 0; i < frames; ++i) {
+      const double t = static_cast<double>(i) / rate_hz_;
+      Q7 ql, qr;
+      plan.q(t, ql, qr);
+      // Arm-arm clearance on the commanded configuration.
+      fw::forward_kinematics(left_, ql, fl);
+      fw::forward_kinematics(right_, qr, fr);
+      for (const auto& cl : left_caps_) {
+        V3 a1, b1;
+        fw::capsule_in_root(fl, cl, a1, b1);
+        for (const auto& cr : right_caps_) {
+          V3 a2, b2;
+          fw::capsule_in_root(fr, cr, a2, b2);
+          min_clear = std::min(min_clear, capsule_clearance(a1, b1, cl.radius, a2, b2, cr.radius));
+        }
+      }
+      if (i > 0) {
+        for (int j = 0; j < 7; ++j) {
+          const auto uj = static_cast<std::size_t>(j);
+          max_ratio = std::max(max_ratio,
+                               std::abs(ql(j) - prev_l(j)) * rate_hz_ / left_.limit[uj].velocity);
+          max_ratio = std::max(max_ratio,
+                               std::abs(qr(j) - prev_r(j)) * rate_hz_ / right_.limit[uj].velocity);
+        }
+      }
+      prev_l = ql;
+      prev_r = qr;
+
+      // The motion-capture noise (1 mm) is drawn once per frame, so the unswitched twin below
+      // sees the same noise.
+      double noise[9];
+      for (double& v : noise)
+        v = r.normal(0.001);
+      double obs[9];
+      person_frame(plan, t, i, committed, committed_rate, noise, obs);
+      if (plan.switching) {
+        double twin_obs[9];
+        person_frame(unswitched, t, i, twin_committed, twin_committed_rate, noise, twin_obs);
+        Q7 tl, tr;
+        unswitched.q(t, tl, tr);
+        twin(i, 0) = t;
+        for (int k = 0; k < 9; ++k)
+          twin(i, 1 + k) = twin_obs[k];
+        for (int j = 0; j < 7; ++j) {
+          twin(i, 10 + j) = tl(j);
+          twin(i, 17 + j) = tr(j);
+        }
       }
       out.table(i, 0) = t;
       for (int k = 0; k < 9; ++k)
@@ -404,6 +436,7 @@ GeneratedDemo HugSimulator::generate(std::uint64_t seed, const std::string& stre
     }
     // Arms closer than 2 cm, or a joint faster than its URDF velocity limit: draw it again.
     if (min_clear < 0.02 || max_ratio > 1.0) continue;
+    out.unswitched = std::move(twin);
 
     out.truth.label = label;
     out.truth.duration_s = duration;
@@ -453,6 +486,11 @@ SynthResult synthesize(const SynthOptions& o, const RobotDescription& robot) {
   auto emit = [&](GeneratedDemo&& g, const fs::path& rel, const std::string& person) {
     fs::create_directories((o.out / rel).parent_path());
     write_csv(o.out / rel, res.header, g.table, 6);
+    if (!o.unswitched_out.empty() && g.unswitched.size() > 0) {
+      const fs::path twin = o.unswitched_out / rel.lexically_relative("switching");
+      fs::create_directories(twin.parent_path());
+      write_csv(twin, res.header, g.unswitched, 6);
+    }
     g.truth.file = rel.generic_string();
     g.truth.person = person;
     res.demos.push_back(std::move(g.truth));

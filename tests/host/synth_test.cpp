@@ -224,6 +224,45 @@ TEST(Synth, SwitchingDemosEndInTheOtherClass) {
   }
 }
 
+// A switching demo's unswitched twin (bbip synth --unswitched, for the information floor of
+// switch_bound.py) is the same demo until the robot starts to switch, every column to the bit;
+// the person follows no earlier than their reaction lag later; the twin's robot never switches,
+// so it ends where the demo's first class ends, far from the demo's end. A class demo has no twin.
+TEST(Synth, UnswitchedTwinDiffersOnlyByTheSwitch) {
+  bbip::host::HugSimulator sim(robot());
+  for (int d = 0; d < 6; ++d) {
+    const auto g =
+        sim.generate(4, "switch", d % 3, d, d % 2 == 0 ? 0 : 2, d % 2 == 0 ? 2 : 0, false, 0.0);
+    ASSERT_EQ(g.unswitched.rows(), g.table.rows());
+    ASSERT_EQ(g.unswitched.cols(), g.table.cols());
+    const Eigen::Index n = g.table.rows();
+    auto first_difference = [&](Eigen::Index c0, Eigen::Index cols) {
+      for (Eigen::Index i = 0; i < n; ++i) {
+        for (Eigen::Index c = c0; c < c0 + cols; ++c) {
+          if (g.table(i, c) != g.unswitched(i, c)) return i;
+        }
+      }
+      return n;
+    };
+    const Eigen::Index robot_from = first_difference(10, 14);
+    const Eigen::Index person_from = first_difference(1, 9);
+    ASSERT_LT(robot_from, n) << "demo " << d;
+    ASSERT_LT(person_from, n) << "demo " << d;
+    EXPECT_EQ(first_difference(0, 1), n);  // same time stamps
+    const auto lag_frames = static_cast<Eigen::Index>(std::floor(g.truth.lag_s * 120.0));
+    EXPECT_GE(person_from, robot_from + lag_frames - 1) << "demo " << d;
+    const double end_gap =
+        (g.table.row(n - 1).segment<14>(10) - g.unswitched.row(n - 1).segment<14>(10)).norm();
+    EXPECT_GT(end_gap, 0.5) << "demo " << d;
+    std::printf(
+        "twin %d: robot differs from %.2f s, person from %.2f s (lag %.2f s), end gap "
+        "%.2f rad\n",
+        d, static_cast<double>(robot_from) / 120.0, static_cast<double>(person_from) / 120.0,
+        g.truth.lag_s, end_gap);
+  }
+  EXPECT_EQ(sim.generate(4, "demo", 0, 0, 1, 1, false, 0.0).unswitched.size(), 0);
+}
+
 // First time (s) a signal is more than `threshold` away from its first value.
 double onset(const Eigen::MatrixXd& xyz, double threshold) {
   for (Eigen::Index i = 0; i < xyz.rows(); ++i) {

@@ -27,6 +27,11 @@ struct SynthOptions {
   int switching_participants = 5;  // new people (not in the training pool)
   double rate_hz = 120.0;
   double outlier_fraction = 0.02;  // non-switching demos that get a marker glitch
+  // When set, each switching demo's unswitched twin is written to
+  // <unswitched_out>/<transition>/<name>.csv (same person, draws and noise; the robot never
+  // switches): what the demo would have been without the switch, for the information bound
+  // of host_tools/scripts/switch_bound.py. Not part of the dataset.
+  std::filesystem::path unswitched_out;
 };
 
 // Everything the simulator drew for one demo (also written to <out>/synth_truth.csv).
@@ -55,6 +60,7 @@ struct SynthResult {
 struct GeneratedDemo {
   Eigen::MatrixXd table;
   DemoTruth truth;
+  Eigen::MatrixXd unswitched;  // switching demos: the twin without the switch; else empty
 };
 
 class HugSimulator {
