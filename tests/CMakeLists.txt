@@ -123,6 +123,13 @@ add_test(NAME golden.switching_replay
   COMMAND sh -c "\"$0\" replay --model \"$1\" --demo \"$2.csv\" --out \"$3\" && cmp \"$2.replay.csv\" \"$3\""
           $<TARGET_FILE:bbip> ${PROJECT_SOURCE_DIR}/codegen/models/hug_default.blob ${_golden}
           ${CMAKE_CURRENT_BINARY_DIR}/golden_replay.csv)
+# The same demo with the pure-class evidence (no blend hypotheses) gives, bit for bit, what the
+# default gave before the blends were added (commit 0ef77cf's golden file): --class-blends 0 is
+# that evidence, unchanged.
+add_test(NAME golden.switching_replay_pure_classes
+  COMMAND sh -c "\"$0\" replay --model \"$1\" --demo \"$2.csv\" --out \"$3\" --class-blends 0 && cmp \"$2.pure_classes.replay.csv\" \"$3\""
+          $<TARGET_FILE:bbip> ${PROJECT_SOURCE_DIR}/codegen/models/hug_default.blob ${_golden}
+          ${CMAKE_CURRENT_BINARY_DIR}/golden_replay_pure.csv)
 # Replaying a directory of symlinked demos writes beside the output, never through the links
 # (fs::relative resolved them once and overwrote the demos).
 add_test(NAME cli.replay_symlinked_demos
@@ -137,7 +144,7 @@ add_test(NAME models.default_blobs_reproduce
 add_test(NAME cli.codegen
   COMMAND sh -c "\"$0\" codegen \"$1\" --out \"$2\" --name hug && grep -q 'kMembersPerClass' \"$2/model_dims.hpp\" && grep -q 'alignas(16) const std::uint8_t kBlob' \"$2/model_data.cpp\""
           $<TARGET_FILE:bbip> ${PROJECT_SOURCE_DIR}/codegen/models/hug_default.blob ${CMAKE_CURRENT_BINARY_DIR}/codegen_cli)
-set_tests_properties(cli.replay_unknown_dims cli.replay_symlinked_demos golden.switching_replay models.default_blobs_reproduce cli.codegen
+set_tests_properties(cli.replay_unknown_dims cli.replay_symlinked_demos golden.switching_replay golden.switching_replay_pure_classes models.default_blobs_reproduce cli.codegen
   PROPERTIES LABELS runtime)
 
 # The firmware library must not reference any allocator: nm over the default firmware filter,

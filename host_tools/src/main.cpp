@@ -348,6 +348,11 @@ int main(int argc, char** argv) {
                 "time constant in ticks of a low-pass on the class probabilities (0 = none)")
       ->capture_default_str()
       ->check(CLI::Range(0.0f, 1200.0f));
+  r->add_option("--class-blends", rp.filter.class_blend_levels,
+                "blends per class pair among the prior predictive's hypotheses (0 = pure classes "
+                "only)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, bbip::fw::kMaxClassBlendLevels));
 
   EvalOptions ev;
   auto* ev_cmd = app.add_subcommand(

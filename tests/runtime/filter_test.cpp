@@ -268,7 +268,8 @@ TEST(Runtime, BlobWithoutEvidenceNoiseUsesR) {
 
 // The optional low-pass on the class probabilities: no tick moves a probability by more than
 // a = 1 - exp(-1/tau) (the posterior of a frame is in [0, 1]); without it the default evidence
-// flips a probability by more than half within one tick on the golden switching demo.
+// moves a probability by more than twice that within one tick on the golden switching demo (0.44;
+// 0.88 with the pure-class evidence).
 TEST(Runtime, ClassSmoothingBoundsTheChangePerTick) {
   auto max_step = [](const std::vector<Filter::Output>& out) {
     double m = 0;
@@ -290,7 +291,7 @@ TEST(Runtime, ClassSmoothingBoundsTheChangePerTick) {
       "largest change of a class probability in one tick: %.3f sharp, %.3f smoothed "
       "(bound %.3f)\n",
       max_step(sharp), max_step(smooth), a);
-  EXPECT_GT(max_step(sharp), 0.5);
+  EXPECT_GT(max_step(sharp), 2.0 * a);
   EXPECT_LE(max_step(smooth), a + 1e-5);
   EXPECT_GT(smooth.back().class_probability[2], 0.9f);  // still ends right-high
 }

@@ -133,4 +133,54 @@ TEST(TinyModel, ClassEvidenceTellsClassesThatDifferOnlyInTiming) {
   }
 }
 
+// Two classes whose o0 sits at level 0 (k0) and 1 (k1) all through the hug. A person a quarter
+// of the way from k0 to k1 (as in a change of hug) is explained by the blend alpha = 1/4 of the
+// pair, so with the blend hypotheses p(k1) is 1/4; the pure-class evidence can only say k0.
+TEST(TinyModel, BlendHypothesesReadAFrameBetweenTwoClasses) {
+  std::vector<float> ws(64);
+  bbip::blob::ModelView v;
+  ASSERT_EQ(bbip::blob::verify(bbip::model::toy::kBlob, bbip::model::toy::kBlobSize, nullptr,
+                               ws.data(), ws.size(), &v),
+            bbip::blob::Status::kOk);
+  bbip::host::TrainedModel m = bbip::host::TrainedModel::from_view(v);
+  const int B = m.basis;
+  for (int c = 0; c < 2; ++c) {
+    auto& e = m.ensembles[static_cast<std::size_t>(c)];
+    for (Eigen::Index j = 0; j < e.rows(); ++j) {
+      for (int b = 0; b < B; ++b) {
+        e(j, 2 + b) = static_cast<double>(c) * (1.0 + 0.01 * static_cast<double>(j % 5 - 2));
+        e(j, 2 + B + b) = 0.01 * static_cast<double>(j % 3 - 1);
+      }
+    }
+  }
+  m.class_priors.setConstant(0.5);
+  m.evidence_noise = Eigen::Matrix2d::Identity() * 1e-4;
+  const auto bytes = m.to_blob();
+  // The basis functions sum to about 1 in the middle of the hug, so o0 is about the level there;
+  // y is 1/4 of the way between the two classes' predictions at the filter's phase.
+  for (const int levels : {3, 0}) {
+    auto f = std::make_unique<Filter>();
+    bbip::fw::FilterConfig cfg;
+    cfg.class_blend_levels = levels;
+    ASSERT_EQ(f->init(bytes.data(), bytes.size(), cfg), bbip::blob::Status::kOk);
+    Filter::Output out;
+    for (int i = 0; i < 40; ++i) {
+      double basis_sum = 0;
+      for (int b = 0; b < B; ++b) {
+        const double d = static_cast<double>(out.phase) - m.basis_centres(b);
+        basis_sum += std::exp(-d * d / (2 * m.basis_width));
+      }
+      const float y[2] = {static_cast<float>(0.25 * basis_sum), 0.0f};
+      ASSERT_EQ(f->tick(y, &out), bbip::fw::TickStatus::kUpdated);
+    }
+    const float p1 = out.class_probability[1];
+    std::printf("blend levels %d: p(k1) %.4f at phase %.3f\n", levels, p1, out.phase);
+    if (levels > 0) {
+      EXPECT_NEAR(p1, 0.25f, 0.03f);
+    } else {
+      EXPECT_LT(p1, 0.01f);
+    }
+  }
+}
+
 }  // namespace

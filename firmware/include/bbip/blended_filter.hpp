@@ -13,8 +13,9 @@
 //  3. per class, the predicted observations and the innovation covariance S; the class posterior
 //     of the frame (FilterConfig::class_evidence): by default the log prior plus the likelihood
 //     of the frame under the class's training demos, each read at its member's current phase
-//     (prior predictive; Gaussian with the model's evidence noise); or the paper's reduced-rank
-//     LDA of the frame;
+//     (prior predictive; Gaussian with the model's evidence noise), with blends of two classes
+//     as hypotheses beside the pure ones (FilterConfig::class_blend_levels); or the paper's
+//     reduced-rank LDA of the frame;
 //     optionally low-passed over ticks (FilterConfig::class_smoothing_ticks);
 //  4. per class, a stochastic EnKF update of that sub-ensemble with the gain scaled by the class
 //     probability: x_j += p_c K_c (y + e_j - h(x_j)), e_j ~ N(0, R), K_c from the sub-ensemble;
@@ -84,6 +85,9 @@ enum class ClassEvidence : std::uint8_t {
   kLda = 1,
 };
 
+// Most blend levels per class pair (FilterConfig::class_blend_levels).
+inline constexpr int kMaxClassBlendLevels = 7;
+
 struct FilterConfig {
   std::uint64_t seed = 1;              // process and measurement noise stream
   float phase_lookahead_ticks = 0.0f;  // predict the response this many ticks ahead
@@ -94,6 +98,14 @@ struct FilterConfig {
   // command can jump when the posterior flips; docs/runtime.md has what smoothing costs and
   // buys. Joint speed limits belong to the safety gate either way.
   float class_smoothing_ticks = 0.0f;
+  // Blends as hypotheses of the prior predictive evidence (the paper, Sec. I: an interaction can
+  // be a blend of discrete ones; a person who changes hug passes through them). For every class
+  // pair (a, b) and alpha = l / (L + 1), l = 1..L: the frame's likelihood under
+  // N((1 - alpha) m_a + alpha m_b, (1 - alpha)^2 C_a + alpha^2 C_b + N). Blends and pure classes
+  // each have prior 1/2 (a pair's share in proportion to pi_a pi_b); a blend's posterior goes to
+  // a and b as (1 - alpha, alpha). 0 = pure classes only; at most kMaxClassBlendLevels. Not used
+  // by the LDA evidence.
+  int class_blend_levels = 3;
   float max_abs_observation = 10.0f;  // |y| beyond this (m) is physically impossible: rejected
 };
 
@@ -131,6 +143,7 @@ class BlendedFilter {
   using L = FilterLayout<Dims>;
   static constexpr int kC = L::kC, kDo = L::kDo, kDc = L::kDc, kB = L::kB, kK = L::kK;
   static constexpr int kD = L::kD, kS = L::kS, kE = L::kE, kEmax = L::kEmax;
+  static constexpr int kPairs = kC * (kC - 1) / 2;  // class pairs, for the blend hypotheses
   using Output = FilterOutput<Dims, Scalar>;
 
   // Verifies the blob against the compile-time dimensions and loads it. The blob must stay valid
@@ -191,6 +204,31 @@ class BlendedFilter {
     // Cholesky of R for the measurement perturbations (R is verified positive definite).
     cholesky(R_, Lr_);
     prior_evidence_ = kC > 1 && config_.class_evidence == ClassEvidence::kPriorPredictive;
+    blend_levels_ = 0;
+    if (prior_evidence_ && config_.class_blend_levels > 0) {
+      blend_levels_ = config_.class_blend_levels < kMaxClassBlendLevels ? config_.class_blend_levels
+                                                                        : kMaxClassBlendLevels;
+      // Pure classes: log(1/2) + log pi_c; the blends of pair (a, b): log(1/2) + log(pi_a pi_b
+      // / sum over pairs of pi_a pi_b) - log L. A zero prior rules its pairs out.
+      Scalar pair_sum = Scalar(0);
+      for (int a = 0; a < kC; ++a) {
+        for (int b = a + 1; b < kC; ++b)
+          pair_sum += prior_[a] * prior_[b];
+      }
+      const Scalar half = detmath::log(Scalar(0.5));
+      const Scalar per_level = detmath::log(static_cast<Scalar>(blend_levels_));
+      int pr = 0;
+      for (int a = 0; a < kC; ++a) {
+        for (int b = a + 1; b < kC; ++b, ++pr) {
+          const Scalar w = prior_[a] * prior_[b];
+          log_pair_prior_[pr] = w > Scalar(0) && pair_sum > Scalar(0)
+                                    ? half + detmath::log(w / pair_sum) - per_level
+                                    : Scalar(-1e30);
+        }
+      }
+      for (int c = 0; c < kC; ++c)
+        log_pure_prior_[c] = half + log_prior_[c];
+    }
     smoothing_ = config_.class_smoothing_ticks > 0.0f;
     smooth_a_ = smoothing_
                     ? Scalar(1) - detmath::exp(Scalar(-1) /
@@ -339,6 +377,8 @@ class BlendedFilter {
           acc += lda_b_[c][k] * z[k];
         logit[c] = acc;
       }
+    } else if (blend_levels_ > 0) {
+      return blend_posterior(y);
     } else {
       for (int c = 0; c < kC; ++c)
         logit[c] = log_prior_[c] + loglik_[c];
@@ -352,10 +392,63 @@ class BlendedFilter {
       p[c] = detmath::exp(logit[c] - top);
       sum += p[c];
     }
-    for (int c = 0; c < kC; ++c) {
-      const Scalar now = p[c] / sum;
-      prob_[c] = smoothing_ ? prob_[c] + smooth_a_ * (now - prob_[c]) : now;
+    for (int c = 0; c < kC; ++c)
+      set_probability(c, p[c] / sum);
+  }
+
+  void set_probability(int c, Scalar now) {
+    prob_[c] = smoothing_ ? prob_[c] + smooth_a_ * (now - prob_[c]) : now;
+  }
+
+  // The prior predictive posterior over the pure classes and the blends of class pairs
+  // (FilterConfig::class_blend_levels); innovation() has left each class's m_c (pmean_) and
+  // C_c (pcov_). A blend whose covariance cannot be factored is ruled out, never the frame.
+  void blend_posterior(const Scalar* y) {
+    constexpr int kH = kC + kPairs * kMaxClassBlendLevels;
+    Scalar lg[kH];
+    Scalar share[kH];  // of class first[h]; the rest goes to second[h]
+    int first[kH], second[kH];
+    int nh = 0;
+    for (int c = 0; c < kC; ++c, ++nh) {
+      lg[nh] = log_pure_prior_[c] + loglik_[c];
+      share[nh] = Scalar(1);
+      first[nh] = c;
+      second[nh] = c;
     }
+    int pr = 0;
+    for (int a = 0; a < kC; ++a) {
+      for (int b = a + 1; b < kC; ++b, ++pr) {
+        for (int l = 1; l <= blend_levels_; ++l, ++nh) {
+          const Scalar al = static_cast<Scalar>(l) / static_cast<Scalar>(blend_levels_ + 1);
+          const Scalar ua = (Scalar(1) - al) * (Scalar(1) - al), ub = al * al;
+          Scalar A[kDo][kDo];
+          Scalar m[kDo];
+          for (int i = 0; i < kDo; ++i) {
+            m[i] = (Scalar(1) - al) * pmean_[a][i] + al * pmean_[b][i];
+            for (int j = 0; j < kDo; ++j)
+              A[i][j] = ua * pcov_[a][i][j] + ub * pcov_[b][i][j] + N_[i][j];
+          }
+          Scalar ll = Scalar(0);
+          lg[nh] = gaussian_loglik(A, m, y, &ll) ? log_pair_prior_[pr] + ll : Scalar(-1e30);
+          share[nh] = Scalar(1) - al;
+          first[nh] = a;
+          second[nh] = b;
+        }
+      }
+    }
+    Scalar top = lg[0];
+    for (int h = 1; h < nh; ++h)
+      top = lg[h] > top ? lg[h] : top;
+    Scalar sum = Scalar(0);
+    Scalar q[kC] = {};
+    for (int h = 0; h < nh; ++h) {
+      const Scalar e = detmath::exp(lg[h] - top);
+      sum += e;
+      q[first[h]] += e * share[h];
+      if (second[h] != first[h]) q[second[h]] += e * (Scalar(1) - share[h]);
+    }
+    for (int c = 0; c < kC; ++c)
+      set_probability(c, q[c] / sum);
   }
 
   // log N(y; mean, A) + Do/2 log(2 pi), by the Cholesky factor of A. False on a zero or
@@ -390,9 +483,10 @@ class BlendedFilter {
   }
 
   // rows[0..n) hold n samples of the observed DoFs and `mean` their sum: makes `mean` the mean,
-  // the rows the deviations from it, and out = sum_j dev_j dev_j^T / (n - 1) + add.
-  static void centred_covariance(Scalar (*rows)[kDo], int n, Scalar* mean,
-                                 const Scalar (&add)[kDo][kDo], Scalar (&out)[kDo][kDo]) {
+  // the rows the deviations from it, and out = sum_j dev_j dev_j^T / (n - 1) + add (nothing
+  // added when add is null).
+  static void centred_covariance(Scalar (*rows)[kDo], int n, Scalar* mean, const Scalar (*add)[kDo],
+                                 Scalar (&out)[kDo][kDo]) {
     const Scalar inv_n1 = Scalar(1) / static_cast<Scalar>(n - 1);
     const Scalar inv_n = Scalar(1) / static_cast<Scalar>(n);
     for (int o = 0; o < kDo; ++o)
@@ -406,7 +500,7 @@ class BlendedFilter {
         Scalar acc = Scalar(0);
         for (int j = 0; j < n; ++j)
           acc += rows[j][a] * rows[j][b];
-        out[a][b] = acc * inv_n1 + add[a][b];
+        out[a][b] = add != nullptr ? acc * inv_n1 + add[a][b] : acc * inv_n1;
         out[b][a] = out[a][b];
       }
     }
@@ -458,7 +552,13 @@ class BlendedFilter {
     centred_covariance(H_ + off, n, hmean, R_, Sm);  // H_ rows become HA
     if (!cholesky_positive(Sm, Ls_[c])) return false;
     if (!prior_evidence_) return true;
-    centred_covariance(G_, n, pmean, N_, Sm);
+    Scalar(&C)[kDo][kDo] = pcov_[c];
+    centred_covariance(G_, n, pmean, nullptr, C);
+    for (int a = 0; a < kDo; ++a) {
+      pmean_[c][a] = pmean[a];
+      for (int b = 0; b < kDo; ++b)
+        Sm[a][b] = C[a][b] + N_[a][b];
+    }
     return gaussian_loglik(Sm, pmean, y, &loglik_[c]);
   }
 
@@ -614,7 +714,10 @@ class BlendedFilter {
   Scalar hmean_[kC][kDo];
   Scalar Ls_[kC][kDo][kDo];
   Scalar loglik_[kC] = {};  // class evidence of this frame (prior predictive)
-  Scalar G_[kEmax][kDo];    // update gains; scratch of the class evidence before that
+  // Each class's prior predictive mean and covariance of this frame (without N), for the blends.
+  Scalar pmean_[kC][kDo] = {};
+  Scalar pcov_[kC][kDo][kDo] = {};
+  Scalar G_[kEmax][kDo];  // update gains; scratch of the class evidence before that
   Scalar P_[kDo][kS];
   Scalar xmean_[kS];
   Scalar dx_[kS];
@@ -632,6 +735,9 @@ class BlendedFilter {
   Scalar prior_[kC];
   Scalar log_prior_[kC];
   bool prior_evidence_ = false;  // the class evidence is the prior predictive (C > 1)
+  int blend_levels_ = 0;         // blend hypotheses per class pair (0: pure classes only)
+  Scalar log_pair_prior_[kPairs > 0 ? kPairs : 1] = {};
+  Scalar log_pure_prior_[kC] = {};
   bool smoothing_ = false;       // class probability low-pass on
   Scalar smooth_a_ = Scalar(1);  // its step
   Scalar vmax_[kC];
