@@ -178,9 +178,11 @@ add_test(NAME eval.command_speed
           ${_eval}/reduced_hug/out/traces --max-peak truth=1.001)
 set_tests_properties(eval.command_speed PROPERTIES LABELS eval DEPENDS eval.reduced_hug)
 # The information floor of the reduced run's switching demos (their unswitched twins): it grows
-# with the marker deviation that counts as seen, and every method's MSE lies above it.
+# with the marker deviation that counts as seen, and every method's MSE lies above it; the
+# table over time since the switch reads the eval's traces.
 add_test(NAME eval.switch_bound
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/host_tools/scripts/switch_bound.py
           --data ${_eval}/reduced_hug/ds --unswitched ${_eval}/reduced_hug/twins
-          --eval ${_eval}/reduced_hug/out --json ${_eval}/reduced_hug/switch_bound.json --check)
+          --eval ${_eval}/reduced_hug/out --json ${_eval}/reduced_hug/switch_bound.json --check
+          --aligned)
 set_tests_properties(eval.switch_bound PROPERTIES LABELS eval DEPENDS eval.reduced_hug)

@@ -12,7 +12,10 @@ switch costs before it can be seen: a floor for any method that does not foresee
   switch_bound.py --data DATA --unswitched TWINS [--eval EVAL_DIR] [--deltas 0.005,0.01,0.02]
                   [--json OUT.json] [--check]
 
-With --eval, the methods' switching MSE from EVAL_DIR/per_demo.csv is printed beside it.
+With --eval, the methods' switching MSE from EVAL_DIR/per_demo.csv is printed beside it, and
+with --aligned also a table over time since the robot's switch starts (0.1 s bins, mean over
+demos): the largest marker deviation from the twin, the MSE of predicting the twin's robot path,
+every method's MSE (from EVAL_DIR/traces) and B-BIP's probability of the class switched to.
 --check exits 1 unless the floor grows with DELTA and (with --eval) every method is above the
 floor at the smallest DELTA (a method below it would have seen the switch before the frames
 showed it).
@@ -75,6 +78,49 @@ def bound_one(demo, twin, n_obs, deltas):
     return out
 
 
+def aligned_table(results, data_sw, twins, eval_dir, n_obs, lo=-0.5, hi=1.5, step=0.1):
+    """Per 0.1 s bin of time since the robot's switch starts: mean over demos of each row."""
+    nb = int(round((hi - lo) / step))
+    rows = {}
+    for r in results:
+        folder, name = r["demo"].split("/")
+        to_class = folder.split("_to_")[1]
+        trace_path = os.path.join(eval_dir, "traces", f"{folder}_{name}")
+        th, tr = read_csv(trace_path)
+        dh, y = read_csv(os.path.join(data_sw, folder, name))
+        _, y0 = read_csv(os.path.join(twins, folder, name))
+        if len(tr) != len(y):
+            raise ValueError(f"{trace_path}: {len(tr)} ticks, the demo {len(y)} frames")
+        joints = dh[1 + n_obs:]
+        col = {h: i for i, h in enumerate(th)}
+        methods = sorted({h.split(":")[0] for h in th if h.endswith(":" + joints[0])} - {"truth"})
+        series = {
+            "marker deviation from the twin (m)":
+                [max(abs(y[i][k] - y0[i][k]) for k in range(1, 1 + n_obs)) for i in range(len(y))],
+            "predicting the twin's robot path":
+                [sum((y[i][1 + n_obs + j] - y0[i][1 + n_obs + j]) ** 2
+                     for j in range(len(joints))) / len(joints) for i in range(len(y))],
+        }
+        for m in methods:
+            series[m] = [sum((tr[i][col[f"{m}:{j}"]] - y[i][1 + n_obs + k]) ** 2
+                             for k, j in enumerate(joints)) / len(joints) for i in range(len(y))]
+        if f"p:{to_class}" in col:
+            series["B-BIP p(class switched to)"] = [tr[i][col[f"p:{to_class}"]]
+                                                    for i in range(len(y))]
+        t0 = r["switch_s"]
+        if t0 is None:
+            continue
+        for key, v in series.items():
+            acc = rows.setdefault(key, [[] for _ in range(nb)])
+            for b in range(nb):
+                sel = [v[i] for i in range(len(y))
+                       if lo + b * step <= y[i][0] - t0 < lo + (b + 1) * step]
+                if sel:
+                    acc[b].append(sum(sel) / len(sel))
+    bins = [round(lo + b * step, 2) for b in range(nb)]
+    return bins, {k: [sum(x) / len(x) if x else float("nan") for x in v] for k, v in rows.items()}
+
+
 def method_switching(per_demo_path):
     by = {}
     with open(per_demo_path, newline="") as f:
@@ -94,6 +140,8 @@ def main():
     ap.add_argument("--observed", type=int, default=9, help="observed columns after t")
     ap.add_argument("--json", help="write the numbers here")
     ap.add_argument("--check", action="store_true", help="fail on an inconsistent floor")
+    ap.add_argument("--aligned", action="store_true",
+                    help="with --eval: the table over time since the robot's switch starts")
     a = ap.parse_args()
     try:
         deltas = [float(v) for v in a.deltas.split(",")]
@@ -146,6 +194,17 @@ def main():
             print(f"  {method:12s} {m:.5f} ± {se:.5f} (n={len(v)})")
         if "BIP" in summary["methods"]:
             print(f"  half of BIP's: {summary['methods']['BIP']['mse'] / 2:.5f}")
+    if a.aligned:
+        if not a.eval:
+            sys.exit("switch_bound: --aligned needs --eval")
+        try:
+            bins, table = aligned_table(results, sw, a.unswitched, a.eval, a.observed)
+        except (OSError, ValueError, KeyError) as e:
+            sys.exit(f"switch_bound: --aligned: {e}")
+        summary["aligned"] = {"bin_start_s": bins, "rows": table}
+        print("time since the robot's switch starts (s) | " + " | ".join(f"{b:+.1f}" for b in bins))
+        for key, v in table.items():
+            print(f"{key} | " + " | ".join(f"{x:.4f}" for x in v))
     if a.json:
         with open(a.json, "w") as f:
             json.dump(summary, f, indent=1)

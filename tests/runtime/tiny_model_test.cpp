@@ -16,6 +16,16 @@ namespace {
 using Dims = bbip::model::toy::Dims;
 using Filter = bbip::fw::BlendedFilter<Dims, float>;
 
+// The compiled-in toy model, verified, as a host model the tests can change and write back.
+bbip::host::TrainedModel toy_model() {
+  std::vector<float> ws(64);
+  bbip::blob::ModelView v;
+  const auto st = bbip::blob::verify(bbip::model::toy::kBlob, bbip::model::toy::kBlobSize, nullptr,
+                                     ws.data(), ws.size(), &v);
+  EXPECT_EQ(st, bbip::blob::Status::kOk);
+  return bbip::host::TrainedModel::from_view(v);
+}
+
 TEST(TinyModel, GeneratedDimensions) {
   EXPECT_EQ(Dims::kClasses, 2);
   EXPECT_EQ(Dims::kObserved, 2);
@@ -72,12 +82,7 @@ TEST(TinyModel, FiltersItsOwnDemosAndTellsTheClasses) {
 // each class's demos at its members' current phases, so at the top of a class's own bump it must
 // be sure of that class.
 TEST(TinyModel, ClassEvidenceTellsClassesThatDifferOnlyInTiming) {
-  std::vector<float> ws(64);
-  bbip::blob::ModelView v;
-  ASSERT_EQ(bbip::blob::verify(bbip::model::toy::kBlob, bbip::model::toy::kBlobSize, nullptr,
-                               ws.data(), ws.size(), &v),
-            bbip::blob::Status::kOk);
-  bbip::host::TrainedModel m = bbip::host::TrainedModel::from_view(v);
+  bbip::host::TrainedModel m = toy_model();
   const int B = m.basis;
   // o0 weights per class (5 basis functions), o1 flat; members vary by +-10 %.
   const double rise[2][5] = {{0, 1, 0, 0, 0}, {0, 0, 0, 1, 0}};
@@ -137,12 +142,7 @@ TEST(TinyModel, ClassEvidenceTellsClassesThatDifferOnlyInTiming) {
 // of the way from k0 to k1 (as in a change of hug) is explained by the blend alpha = 1/4 of the
 // pair, so with the blend hypotheses p(k1) is 1/4; the pure-class evidence can only say k0.
 TEST(TinyModel, BlendHypothesesReadAFrameBetweenTwoClasses) {
-  std::vector<float> ws(64);
-  bbip::blob::ModelView v;
-  ASSERT_EQ(bbip::blob::verify(bbip::model::toy::kBlob, bbip::model::toy::kBlobSize, nullptr,
-                               ws.data(), ws.size(), &v),
-            bbip::blob::Status::kOk);
-  bbip::host::TrainedModel m = bbip::host::TrainedModel::from_view(v);
+  bbip::host::TrainedModel m = toy_model();
   const int B = m.basis;
   for (int c = 0; c < 2; ++c) {
     auto& e = m.ensembles[static_cast<std::size_t>(c)];
