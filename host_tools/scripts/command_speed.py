@@ -35,11 +35,24 @@ def urdf_limits(path):
 
 
 def read(path):
+    """A per-tick CSV (header, then numbers): (header, array frames x columns). A short file, a
+    ragged row or a non-number raises ValueError naming the file and line."""
     with open(path, newline="") as f:
         rows = list(csv.reader(f))
+    if len(rows) < 2:
+        raise ValueError(f"{path}: no frames")
     header = rows[0]
-    data = np.array([[float(x) for x in r] for r in rows[1:] if r], dtype=float)
-    return header, data
+    data = []
+    for n, r in enumerate(rows[1:], start=2):
+        if not r:
+            continue
+        if len(r) != len(header):
+            raise ValueError(f"{path}:{n}: {len(r)} fields, header has {len(header)}")
+        try:
+            data.append([float(v) for v in r])
+        except ValueError as e:
+            raise ValueError(f"{path}:{n}: {e}") from None
+    return header, np.array(data, dtype=float)
 
 
 def trajectory_speeds(header, data, limits, label):
@@ -104,7 +117,7 @@ def main():
     limits = urdf_limits(args.urdf)
     try:
         table = speeds_of_dirs(args.dirs, limits, args.label)
-    except FileNotFoundError as e:
+    except (FileNotFoundError, ValueError) as e:
         sys.exit(f"command_speed: {e}")
     print(markdown(table))
     failed = False

@@ -21,59 +21,33 @@ floor at the smallest DELTA (a method below it would have seen the switch before
 showed it).
 """
 import argparse
-import csv
 import json
-import math
 import os
 import sys
 
+import numpy as np
 
-def read_csv(path):
-    with open(path, newline="") as f:
-        rows = list(csv.reader(f))
-    if len(rows) < 2:
-        raise ValueError(f"{path}: no frames")
-    header = rows[0]
-    data = []
-    for n, r in enumerate(rows[1:], start=2):
-        if len(r) != len(header):
-            raise ValueError(f"{path}:{n}: {len(r)} fields, header has {len(header)}")
-        try:
-            data.append([float(v) for v in r])
-        except ValueError as e:
-            raise ValueError(f"{path}:{n}: {e}") from None
-    return header, data
-
-
-def mean_se(v):
-    n = len(v)
-    m = sum(v) / n
-    if n < 2:
-        return m, 0.0
-    var = sum((x - m) ** 2 for x in v) / (n - 1)
-    return m, math.sqrt(var / n)
+from command_speed import read as read_csv
+from eval_report import load_per_demo, summary as mean_se
 
 
 def bound_one(demo, twin, n_obs, deltas):
-    """Per demo: frame of the robot's first deviation, and per delta the detection frame and
-    the oracle's MSE."""
+    """Per demo: the time the robot starts to switch, and per delta the oracle's MSE and the
+    delay from that start to the switch being seen."""
     header, y = demo
     theader, y0 = twin
-    if header != theader or len(y) != len(y0):
+    if header != theader or y.shape != y0.shape:
         raise ValueError("demo and twin differ in columns or frames")
-    obs = range(1, 1 + n_obs)
-    ctl = range(1 + n_obs, len(header))
-    dc = len(ctl)
+    sq = ((y[:, 1 + n_obs:] - y0[:, 1 + n_obs:]) ** 2).mean(axis=1)
+    dev = np.abs(y[:, 1:1 + n_obs] - y0[:, 1:1 + n_obs]).max(axis=1)
     frames = len(y)
-    sq = [sum((y[i][j] - y0[i][j]) ** 2 for j in ctl) / dc for i in range(frames)]
-    dev = [max(abs(y[i][k] - y0[i][k]) for k in obs) for i in range(frames)]
-    start = next((i for i in range(frames) if sq[i] > 0.0), frames)
-    out = {"switch_s": y[start][0] if start < frames else None, "by_delta": {}}
+    start = int(np.argmax(sq > 0.0)) if (sq > 0.0).any() else frames
+    out = {"switch_s": float(y[start, 0]) if start < frames else None, "by_delta": {}}
     for d in deltas:
-        det = next((i for i in range(frames) if dev[i] > d), frames)
+        det = int(np.argmax(dev > d)) if (dev > d).any() else frames
         out["by_delta"][d] = {
-            "mse": sum(sq[:det]) / frames,
-            "delay_s": (y[det][0] - y[start][0]) if det < frames and start < frames else None,
+            "mse": float(sq[:det].sum() / frames),
+            "delay_s": float(y[det, 0] - y[start, 0]) if det < frames and start < frames else None,
         }
     return out
 
@@ -83,6 +57,9 @@ def aligned_table(results, data_sw, twins, eval_dir, n_obs, lo=-0.5, hi=1.5, ste
     nb = int(round((hi - lo) / step))
     rows = {}
     for r in results:
+        t0 = r["switch_s"]
+        if t0 is None:
+            continue
         folder, name = r["demo"].split("/")
         to_class = folder.split("_to_")[1]
         trace_path = os.path.join(eval_dir, "traces", f"{folder}_{name}")
@@ -94,40 +71,34 @@ def aligned_table(results, data_sw, twins, eval_dir, n_obs, lo=-0.5, hi=1.5, ste
         joints = dh[1 + n_obs:]
         col = {h: i for i, h in enumerate(th)}
         methods = sorted({h.split(":")[0] for h in th if h.endswith(":" + joints[0])} - {"truth"})
+        truth = y[:, 1 + n_obs:]
         series = {
             "marker deviation from the twin (m)":
-                [max(abs(y[i][k] - y0[i][k]) for k in range(1, 1 + n_obs)) for i in range(len(y))],
-            "predicting the twin's robot path":
-                [sum((y[i][1 + n_obs + j] - y0[i][1 + n_obs + j]) ** 2
-                     for j in range(len(joints))) / len(joints) for i in range(len(y))],
+                np.abs(y[:, 1:1 + n_obs] - y0[:, 1:1 + n_obs]).max(axis=1),
+            "predicting the twin's robot path": ((truth - y0[:, 1 + n_obs:]) ** 2).mean(axis=1),
         }
         for m in methods:
-            series[m] = [sum((tr[i][col[f"{m}:{j}"]] - y[i][1 + n_obs + k]) ** 2
-                             for k, j in enumerate(joints)) / len(joints) for i in range(len(y))]
+            pred = tr[:, [col[f"{m}:{j}"] for j in joints]]
+            series[m] = ((pred - truth) ** 2).mean(axis=1)
         if f"p:{to_class}" in col:
-            series["B-BIP p(class switched to)"] = [tr[i][col[f"p:{to_class}"]]
-                                                    for i in range(len(y))]
-        t0 = r["switch_s"]
-        if t0 is None:
-            continue
+            series["B-BIP p(class switched to)"] = tr[:, col[f"p:{to_class}"]]
+        since = y[:, 0] - t0
         for key, v in series.items():
             acc = rows.setdefault(key, [[] for _ in range(nb)])
             for b in range(nb):
-                sel = [v[i] for i in range(len(y))
-                       if lo + b * step <= y[i][0] - t0 < lo + (b + 1) * step]
-                if sel:
-                    acc[b].append(sum(sel) / len(sel))
+                sel = (lo + b * step <= since) & (since < lo + (b + 1) * step)
+                if sel.any():
+                    acc[b].append(float(v[sel].mean()))
     bins = [round(lo + b * step, 2) for b in range(nb)]
-    return bins, {k: [sum(x) / len(x) if x else float("nan") for x in v] for k, v in rows.items()}
+    return bins, {k: [float(np.mean(x)) if x else float("nan") for x in v]
+                  for k, v in rows.items()}
 
 
 def method_switching(per_demo_path):
-    by = {}
-    with open(per_demo_path, newline="") as f:
-        for r in csv.DictReader(f):
-            if r["test_set"].startswith("switching") or "_to_" in r["test_set"]:
-                by.setdefault(r["method"], {})[r["demo"]] = float(r["mse"])
-    return by
+    """{method: [switching MSE per demo]} over every switching folder of a bbip eval."""
+    rows, _ = load_per_demo(per_demo_path)
+    return {m: [mse for s, demos in sets.items() if "_to_" in s for mse in demos.values()]
+            for m, sets in rows.items()}
 
 
 def main():
@@ -174,7 +145,8 @@ def main():
     print("switch seen at a marker deviation of | floor MSE (mean ± se) | delay after the robot's "
           "switch starts (median, s)")
     for d in deltas:
-        m, se = mean_se([r["by_delta"][d]["mse"] for r in results])
+        ms = mean_se([r["by_delta"][d]["mse"] for r in results])
+        m, se = ms["mse"], ms["se"]
         delays = sorted(r["by_delta"][d]["delay_s"] for r in results
                         if r["by_delta"][d]["delay_s"] is not None)
         med = delays[len(delays) // 2] if delays else float("nan")
@@ -187,10 +159,11 @@ def main():
         by = method_switching(os.path.join(a.eval, "per_demo.csv"))
         summary["methods"] = {}
         print("methods on the same demos (bbip eval, switching MSE):")
-        for method, demos in sorted(by.items()):
-            v = [demos[k] for k in demos]
-            m, se = mean_se(v)
-            summary["methods"][method] = {"mse": m, "se": se, "n": len(v)}
+        for method, v in sorted(by.items()):
+            if not v:
+                continue
+            summary["methods"][method] = mean_se(v)
+            m, se = summary["methods"][method]["mse"], summary["methods"][method]["se"]
             print(f"  {method:12s} {m:.5f} ± {se:.5f} (n={len(v)})")
         if "BIP" in summary["methods"]:
             print(f"  half of BIP's: {summary['methods']['BIP']['mse'] / 2:.5f}")

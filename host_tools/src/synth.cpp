@@ -360,6 +360,17 @@ GeneratedDemo HugSimulator::generate(std::uint64_t seed, const std::string& stre
       for (int k = 0; k < 9; ++k)
         obs[k] = clean[k] + wob_a[k] * std::sin(2.0 * kPi * wob_f[k] * t + wob_p[k]) + noise[k];
     };
+    // One row of a demo table: t, the 9 observed columns, the 14 joints.
+    auto put_row = [](Eigen::MatrixXd& table, int i, double t, const double(&obs)[9],
+                      const Q7& q_left, const Q7& q_right) {
+      table(i, 0) = t;
+      for (int k = 0; k < 9; ++k)
+        table(i, 1 + k) = obs[k];
+      for (int j = 0; j < 7; ++j) {
+        table(i, 10 + j) = q_left(j);
+        table(i, 17 + j) = q_right(j);
+      }
+    };
     const int frames = static_cast<int>(std::lround(duration * rate_hz_)) + 1;
     GeneratedDemo out;
     out.table.resize(frames, 1 + 9 + 14);
@@ -418,21 +429,9 @@ GeneratedDemo HugSimulator::generate(std::uint64_t seed, const std::string& stre
         person_frame(unswitched, t, i, twin_committed, twin_committed_rate, noise, twin_obs);
         Q7 tl, tr;
         unswitched.q(t, tl, tr);
-        twin(i, 0) = t;
-        for (int k = 0; k < 9; ++k)
-          twin(i, 1 + k) = twin_obs[k];
-        for (int j = 0; j < 7; ++j) {
-          twin(i, 10 + j) = tl(j);
-          twin(i, 17 + j) = tr(j);
-        }
+        put_row(twin, i, t, twin_obs, tl, tr);
       }
-      out.table(i, 0) = t;
-      for (int k = 0; k < 9; ++k)
-        out.table(i, 1 + k) = obs[k];
-      for (int j = 0; j < 7; ++j) {
-        out.table(i, 10 + j) = ql(j);
-        out.table(i, 17 + j) = qr(j);
-      }
+      put_row(out.table, i, t, obs, ql, qr);
     }
     // Arms closer than 2 cm, or a joint faster than its URDF velocity limit: draw it again.
     if (min_clear < 0.02 || max_ratio > 1.0) continue;

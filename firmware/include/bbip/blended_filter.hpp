@@ -383,17 +383,23 @@ class BlendedFilter {
       for (int c = 0; c < kC; ++c)
         logit[c] = log_prior_[c] + loglik_[c];
     }
-    Scalar top = logit[0];
-    for (int c = 1; c < kC; ++c)
-      top = logit[c] > top ? logit[c] : top;
-    Scalar sum = Scalar(0);
     Scalar p[kC];
-    for (int c = 0; c < kC; ++c) {
-      p[c] = detmath::exp(logit[c] - top);
-      sum += p[c];
-    }
+    const Scalar sum = shifted_exp(logit, kC, p);
     for (int c = 0; c < kC; ++c)
       set_probability(c, p[c] / sum);
+  }
+
+  // e[h] = exp(lg[h] - max lg) for h < n, and their sum (>= 1): the softmax numerators.
+  static Scalar shifted_exp(const Scalar* lg, int n, Scalar* e) {
+    Scalar top = lg[0];
+    for (int h = 1; h < n; ++h)
+      top = lg[h] > top ? lg[h] : top;
+    Scalar sum = Scalar(0);
+    for (int h = 0; h < n; ++h) {
+      e[h] = detmath::exp(lg[h] - top);
+      sum += e[h];
+    }
+    return sum;
   }
 
   void set_probability(int c, Scalar now) {
@@ -436,16 +442,12 @@ class BlendedFilter {
         }
       }
     }
-    Scalar top = lg[0];
-    for (int h = 1; h < nh; ++h)
-      top = lg[h] > top ? lg[h] : top;
-    Scalar sum = Scalar(0);
+    Scalar e[kH];
+    const Scalar sum = shifted_exp(lg, nh, e);
     Scalar q[kC] = {};
     for (int h = 0; h < nh; ++h) {
-      const Scalar e = detmath::exp(lg[h] - top);
-      sum += e;
-      q[first[h]] += e * share[h];
-      if (second[h] != first[h]) q[second[h]] += e * (Scalar(1) - share[h]);
+      q[first[h]] += e[h] * share[h];
+      if (second[h] != first[h]) q[second[h]] += e[h] * (Scalar(1) - share[h]);
     }
     for (int c = 0; c < kC; ++c)
       set_probability(c, q[c] / sum);
