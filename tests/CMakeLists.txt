@@ -123,11 +123,17 @@ add_test(NAME golden.switching_replay
   COMMAND sh -c "\"$0\" replay --model \"$1\" --demo \"$2.csv\" --out \"$3\" && cmp \"$2.replay.csv\" \"$3\""
           $<TARGET_FILE:bbip> ${PROJECT_SOURCE_DIR}/codegen/models/hug_default.blob ${_golden}
           ${CMAKE_CURRENT_BINARY_DIR}/golden_replay.csv)
-# The same demo with the pure-class evidence (no blend hypotheses) gives, bit for bit, what the
-# default gave before the blends were added (commit 0ef77cf's golden file): --class-blends 0 is
-# that evidence, unchanged.
+# The same demo with the frame-alone evidence (no look-ahead) gives, bit for bit, what the
+# default gave before the look-ahead and its 3-tick smoothing were added (commit 751a611's golden
+# file), and with the pure-class evidence too (no blend hypotheses) what it gave before the blends
+# were added (commit 0ef77cf's): --evidence-lookahead 0 --class-smoothing 0 and --class-blends 0
+# are those evidences, unchanged.
+add_test(NAME golden.switching_replay_frame_evidence
+  COMMAND sh -c "\"$0\" replay --model \"$1\" --demo \"$2.csv\" --out \"$3\" --evidence-lookahead 0 --class-smoothing 0 && cmp \"$2.frame_evidence.replay.csv\" \"$3\""
+          $<TARGET_FILE:bbip> ${PROJECT_SOURCE_DIR}/codegen/models/hug_default.blob ${_golden}
+          ${CMAKE_CURRENT_BINARY_DIR}/golden_replay_frame.csv)
 add_test(NAME golden.switching_replay_pure_classes
-  COMMAND sh -c "\"$0\" replay --model \"$1\" --demo \"$2.csv\" --out \"$3\" --class-blends 0 && cmp \"$2.pure_classes.replay.csv\" \"$3\""
+  COMMAND sh -c "\"$0\" replay --model \"$1\" --demo \"$2.csv\" --out \"$3\" --evidence-lookahead 0 --class-smoothing 0 --class-blends 0 && cmp \"$2.pure_classes.replay.csv\" \"$3\""
           $<TARGET_FILE:bbip> ${PROJECT_SOURCE_DIR}/codegen/models/hug_default.blob ${_golden}
           ${CMAKE_CURRENT_BINARY_DIR}/golden_replay_pure.csv)
 # Replaying a directory of symlinked demos writes beside the output, never through the links

@@ -140,17 +140,26 @@ fs::path build_firmware_replay(const fs::path& out, const std::vector<fs::path>&
 std::vector<ReplayResult> replay_by_subprocess(const fs::path& bbip, const fs::path& blob,
                                                const std::vector<TestDemo>& tests,
                                                const fs::path& dir, int controlled, int classes,
-                                               fw::ClassEvidence evidence) {
+                                               const fw::FilterConfig& fc) {
   const fs::path in = dir / "in", outdir = dir / "out";
   fs::remove_all(dir);
   fs::create_directories(in);
   for (std::size_t i = 0; i < tests.size(); ++i) {
     fs::create_symlink(fs::absolute(tests[i].demo->path), in / (std::to_string(i) + ".csv"));
   }
+  // Every filter option the methods set, so the subprocess runs the same configuration.
+  char opts[256];
+  std::snprintf(
+      opts, sizeof opts,
+      " --class-evidence %s --class-smoothing %.9g --class-blends %d"
+      " --evidence-lookahead %.9g --evidence-slope-frames %d --lookahead %.9g --seed %llu",
+      fc.class_evidence == fw::ClassEvidence::kLda ? "lda" : "prior",
+      static_cast<double>(fc.class_smoothing_ticks), fc.class_blend_levels,
+      static_cast<double>(fc.evidence_lookahead_ticks), fc.evidence_slope_frames,
+      static_cast<double>(fc.phase_lookahead_ticks), static_cast<unsigned long long>(fc.seed));
   const std::string cmd = quote(bbip) + " replay --model " + quote(blob) + " --demo " + quote(in) +
-                          " --out " + quote(outdir) + " --class-evidence " +
-                          (evidence == fw::ClassEvidence::kLda ? "lda" : "prior") + " > " +
-                          quote(dir / "replay.log") + " 2>&1";
+                          " --out " + quote(outdir) + opts + " > " + quote(dir / "replay.log") +
+                          " 2>&1";
   if (run_command(cmd) != 0) {
     throw std::runtime_error("eval: replay failed; see " + (dir / "replay.log").string());
   }
@@ -243,7 +252,10 @@ int run_eval(const EvalOptions& opt) {
       const auto& b = multi ? blob : blob_bip;
       const TrainedModel& model = multi ? bbip_model : bip_model;
       fw::FilterConfig fc;
-      if (m == "B-BIP-paper") fc.class_evidence = fw::ClassEvidence::kLda;
+      if (m == "B-BIP-paper") {  // the paper's: per-frame LDA posterior, not smoothed
+        fc.class_evidence = fw::ClassEvidence::kLda;
+        fc.class_smoothing_ticks = 0.0f;
+      }
       // In this process when the dimensions are compiled in, else by a firmware build for them.
       const auto engine = find_replay_engine(b, fc);
       std::vector<ReplayResult> sub;
@@ -253,7 +265,7 @@ int run_eval(const EvalOptions& opt) {
         }
         sub = replay_by_subprocess(replay_bin, models / (multi ? "bbip.blob" : "bip.blob"), tests,
                                    opt.out / ("replay_" + m), model.controlled(), model.classes(),
-                                   fc.class_evidence);
+                                   fc);
       }
       for (std::size_t i = 0; i < tests.size(); ++i) {
         const ReplayResult r = engine ? engine->run(read_csv(tests[i].demo->path)) : sub[i];

@@ -353,6 +353,15 @@ int main(int argc, char** argv) {
                 "only)")
       ->capture_default_str()
       ->check(CLI::Range(0, bbip::fw::kMaxClassBlendLevels));
+  r->add_option("--evidence-lookahead", rp.filter.evidence_lookahead_ticks,
+                "the prior predictive also reads the frame this many ticks ahead, by the slope of "
+                "the last frames (0 = the frame alone)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0f, 240.0f));
+  r->add_option("--evidence-slope-frames", rp.filter.evidence_slope_frames,
+                "frames in that slope (least squares)")
+      ->capture_default_str()
+      ->check(CLI::Range(2, bbip::fw::kMaxSlopeFrames));
 
   EvalOptions ev;
   auto* ev_cmd = app.add_subcommand(

@@ -266,10 +266,10 @@ TEST(Runtime, BlobWithoutEvidenceNoiseUsesR) {
   EXPECT_GT(differs, 0.1);
 }
 
-// The optional low-pass on the class probabilities: no tick moves a probability by more than
-// a = 1 - exp(-1/tau) (the posterior of a frame is in [0, 1]); without it the default evidence
-// moves a probability by more than twice that within one tick on the golden switching demo (0.44;
-// 0.88 with the pure-class evidence).
+// The low-pass on the class probabilities (default 3 ticks): no tick moves a probability by more
+// than a = 1 - exp(-1/tau) (the posterior of a frame is in [0, 1]); without it the default
+// evidence moves a probability by more than twice that within one tick on the golden switching
+// demo (0.60 with the look-ahead; 0.44 with the frame alone, 0.88 with the pure classes).
 TEST(Runtime, ClassSmoothingBoundsTheChangePerTick) {
   auto max_step = [](const std::vector<Filter::Output>& out) {
     double m = 0;
@@ -282,7 +282,9 @@ TEST(Runtime, ClassSmoothingBoundsTheChangePerTick) {
     return m;
   };
   std::vector<Filter::Output> sharp, smooth;
-  run<Filter, float>(*make<Filter>(), sharp);
+  bbip::fw::FilterConfig none;
+  none.class_smoothing_ticks = 0.0f;
+  run<Filter, float>(*make<Filter>(none), sharp);
   bbip::fw::FilterConfig cfg;
   cfg.class_smoothing_ticks = 6.0f;
   run<Filter, float>(*make<Filter>(cfg), smooth);

@@ -162,6 +162,11 @@ TEST(TinyModel, BlendHypothesesReadAFrameBetweenTwoClasses) {
     auto f = std::make_unique<Filter>();
     bbip::fw::FilterConfig cfg;
     cfg.class_blend_levels = levels;
+    // The frame alone: with the pure classes, this frame (which follows the filter's own phase)
+    // jumps with the posterior, and its slope with it (LookAheadEvidenceReadsWhereTheFrameIsGoing
+    // has the look-ahead).
+    cfg.evidence_lookahead_ticks = levels > 0 ? cfg.evidence_lookahead_ticks : 0.0f;
+    cfg.class_smoothing_ticks = 0.0f;  // this frame's posterior, not a low-pass of the last ones
     ASSERT_EQ(f->init(bytes.data(), bytes.size(), cfg), bbip::blob::Status::kOk);
     Filter::Output out;
     for (int i = 0; i < 40; ++i) {
@@ -181,6 +186,63 @@ TEST(TinyModel, BlendHypothesesReadAFrameBetweenTwoClasses) {
       EXPECT_LT(p1, 0.01f);
     }
   }
+}
+
+// The same two classes. A person moving steadily from k0 towards k1, a quarter of the way there
+// and 0.02 (of the distance) a tick on: the frame alone reads the blend alpha = 1/4, and the frame
+// ahead (24 ticks on, about 3/4 of the way) moves the posterior on towards k1. A person standing
+// still at a quarter reads 1/4 with or without the look-ahead. A missing frame restarts the slope,
+// so the next frames read the frame alone until the slope has its frames again.
+TEST(TinyModel, LookAheadEvidenceReadsWhereTheFrameIsGoing) {
+  bbip::host::TrainedModel m = toy_model();
+  const int B = m.basis;
+  for (int c = 0; c < 2; ++c) {
+    auto& e = m.ensembles[static_cast<std::size_t>(c)];
+    for (Eigen::Index j = 0; j < e.rows(); ++j) {
+      for (int b = 0; b < B; ++b) {
+        e(j, 2 + b) = static_cast<double>(c) * (1.0 + 0.01 * static_cast<double>(j % 5 - 2));
+        e(j, 2 + B + b) = 0.01 * static_cast<double>(j % 3 - 1);
+      }
+    }
+  }
+  m.class_priors.setConstant(0.5);
+  m.evidence_noise = Eigen::Matrix2d::Identity() * 1e-4;
+  const auto bytes = m.to_blob();
+  // p(k1) after 40 ticks of a person at level(i) (times the basis sum at the filter's phase),
+  // with a missing frame at tick `gap` (none if negative).
+  auto run = [&](float lookahead, double speed, int gap) {
+    auto f = std::make_unique<Filter>();
+    bbip::fw::FilterConfig cfg;
+    cfg.evidence_lookahead_ticks = lookahead;
+    cfg.class_smoothing_ticks = 0.0f;  // this frame's posterior, not a low-pass of the last ones
+    EXPECT_EQ(f->init(bytes.data(), bytes.size(), cfg), bbip::blob::Status::kOk);
+    Filter::Output out;
+    for (int i = 0; i < 40; ++i) {
+      double basis_sum = 0;
+      for (int b = 0; b < B; ++b) {
+        const double d = static_cast<double>(out.phase) - m.basis_centres(b);
+        basis_sum += std::exp(-d * d / (2 * m.basis_width));
+      }
+      const double level = 0.25 - speed * static_cast<double>(39 - i);
+      const float y[2] = {static_cast<float>(level * basis_sum), 0.0f};
+      const auto st = f->tick(i == gap ? nullptr : y, &out);
+      EXPECT_EQ(st, i == gap ? bbip::fw::TickStatus::kPredictOnly : bbip::fw::TickStatus::kUpdated);
+    }
+    return static_cast<double>(out.class_probability[1]);
+  };
+  const double moving = run(24.0f, 0.02, -1);
+  const double moving_frame_alone = run(0.0f, 0.02, -1);
+  const double still = run(24.0f, 0.0, -1);
+  const double after_gap = run(24.0f, 0.02, 36);     // 3 frames since the gap: the frame alone
+  const double gap_refilled = run(24.0f, 0.02, 30);  // 9 frames since: the slope is back
+  std::printf(
+      "p(k1): moving %.4f (frame alone %.4f), still %.4f, 3 / 9 frames after a gap %.4f / %.4f\n",
+      moving, moving_frame_alone, still, after_gap, gap_refilled);
+  EXPECT_NEAR(moving_frame_alone, 0.25, 0.03);
+  EXPECT_GT(moving, 0.4);
+  EXPECT_NEAR(still, 0.25, 0.03);
+  EXPECT_NEAR(after_gap, 0.25, 0.03);
+  EXPECT_GT(gap_refilled, 0.4);
 }
 
 }  // namespace

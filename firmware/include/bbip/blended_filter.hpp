@@ -14,9 +14,10 @@
 //     of the frame (FilterConfig::class_evidence): by default the log prior plus the likelihood
 //     of the frame under the class's training demos, each read at its member's current phase
 //     (prior predictive; Gaussian with the model's evidence noise), with blends of two classes
-//     as hypotheses beside the pure ones (FilterConfig::class_blend_levels); or the paper's
-//     reduced-rank LDA of the frame;
-//     optionally low-passed over ticks (FilterConfig::class_smoothing_ticks);
+//     as hypotheses beside the pure ones (FilterConfig::class_blend_levels), each read both at
+//     the frame and at where the frame is heading (FilterConfig::evidence_lookahead_ticks); or
+//     the paper's reduced-rank LDA of the frame;
+//     low-passed over ticks (FilterConfig::class_smoothing_ticks, default 3);
 //  4. per class, a stochastic EnKF update of that sub-ensemble with the gain scaled by the class
 //     probability: x_j += p_c K_c (y + e_j - h(x_j)), e_j ~ N(0, R), K_c from the sub-ensemble;
 //     then phase clipped to [0, 1] and phase velocity to [0, 3 x the class's mean];
@@ -87,6 +88,8 @@ enum class ClassEvidence : std::uint8_t {
 
 // Most blend levels per class pair (FilterConfig::class_blend_levels).
 inline constexpr int kMaxClassBlendLevels = 7;
+// Most frames in the slope of the look-ahead evidence (FilterConfig::evidence_slope_frames).
+inline constexpr int kMaxSlopeFrames = 32;
 
 struct FilterConfig {
   std::uint64_t seed = 1;              // process and measurement noise stream
@@ -94,10 +97,11 @@ struct FilterConfig {
   ClassEvidence class_evidence = ClassEvidence::kPriorPredictive;
   // Time constant (ticks) of a first-order low-pass on the class probabilities: each update
   // moves them a = 1 - exp(-1/tau) of the way to this frame's posterior. 0 = none (the paper's
-  // per-frame posterior, the default). The prior predictive evidence is sharp, so the blended
-  // command can jump when the posterior flips; docs/runtime.md has what smoothing costs and
-  // buys. Joint speed limits belong to the safety gate either way.
-  float class_smoothing_ticks = 0.0f;
+  // per-frame posterior). The look-ahead evidence (below) reads the slope of the last frames, so
+  // the mocap noise in it makes the posterior, and the blended command, jitter from tick to
+  // tick; 3 ticks (25 ms) takes that out and costs no error (docs/runtime.md has the
+  // measurements). Joint speed limits belong to the safety gate either way.
+  float class_smoothing_ticks = 3.0f;
   // Blends as hypotheses of the prior predictive evidence (the paper, Sec. I: an interaction can
   // be a blend of discrete ones; a person who changes hug passes through them). For every class
   // pair (a, b) and alpha = l / (L + 1), l = 1..L: the frame's likelihood under
@@ -106,7 +110,18 @@ struct FilterConfig {
   // a and b as (1 - alpha, alpha). 0 = pure classes only; at most kMaxClassBlendLevels. Not used
   // by the LDA evidence.
   int class_blend_levels = 3;
-  float max_abs_observation = 10.0f;  // |y| beyond this (m) is physically impossible: rejected
+  // The prior predictive evidence also reads where the frame is heading: the frame T ticks on,
+  // y + T v (v the least-squares slope per tick over the last evidence_slope_frames frames),
+  // against each class's demos at its members' phases T ticks on (phase + T x phase velocity).
+  // Every hypothesis (pure class or blend) scores the mean of its log-likelihoods of the frame
+  // now and ahead. A person answers the robot about a reaction time late, so the robot's
+  // response is better told by where their hands are going than by where they are (docs/
+  // runtime.md, "Class evidence"). 0 = the frame alone (the evidence before this option, bit for
+  // bit). Until that many consecutive frames have been used (after a reset, a missing or a
+  // rejected frame) the frame alone is read. Not used by the LDA evidence.
+  float evidence_lookahead_ticks = 24.0f;  // 0.2 s at 120 Hz
+  int evidence_slope_frames = 6;           // 2..kMaxSlopeFrames
+  float max_abs_observation = 10.0f;       // |y| beyond this (m) is physically impossible: rejected
 };
 
 enum class TickStatus : std::uint8_t {
@@ -229,6 +244,23 @@ class BlendedFilter {
       for (int c = 0; c < kC; ++c)
         log_pure_prior_[c] = half + log_prior_[c];
     }
+    slope_frames_ = 0;
+    if (prior_evidence_ && config_.evidence_lookahead_ticks > 0.0f) {
+      const int n =
+          config_.evidence_slope_frames < 2
+              ? 2
+              : (config_.evidence_slope_frames > kMaxSlopeFrames ? kMaxSlopeFrames
+                                                                 : config_.evidence_slope_frames);
+      // Least-squares slope over n equally spaced frames, oldest first: sum_i w_i y_i.
+      const Scalar mid = static_cast<Scalar>(n - 1) / Scalar(2);
+      Scalar den = Scalar(0);
+      for (int i = 0; i < n; ++i)
+        den += (static_cast<Scalar>(i) - mid) * (static_cast<Scalar>(i) - mid);
+      for (int i = 0; i < n; ++i)
+        slope_w_[i] = (static_cast<Scalar>(i) - mid) / den;
+      slope_frames_ = n;
+      lookahead_ = static_cast<Scalar>(config_.evidence_lookahead_ticks);
+    }
     smoothing_ = config_.class_smoothing_ticks > 0.0f;
     smooth_a_ = smoothing_
                     ? Scalar(1) - detmath::exp(Scalar(-1) /
@@ -253,6 +285,9 @@ class BlendedFilter {
       prob_[c] = prior_[c];
     }
     rng_.reseed(config_.seed);
+    recent_count_ = 0;
+    recent_next_ = 0;
+    ahead_ = false;
   }
 
   // One 120 Hz tick. `observation` (kDo values, the model's observed DoF order) may be null.
@@ -275,6 +310,7 @@ class BlendedFilter {
     }
     predict();
     if (status == TickStatus::kUpdated) {
+      remember(observation);
       bool ok = true;
       for (int c = 0; c < kC && ok; ++c)
         ok = innovation(c, observation);
@@ -283,6 +319,8 @@ class BlendedFilter {
         ok = update_class(c, observation);
       if (!ok) status = fault();
     } else {
+      recent_count_ = 0;  // a gap: the slope starts again
+      ahead_ = false;
       if (status == TickStatus::kPredictOnly) ++counters_.predict_only;
       if (status == TickStatus::kRejectedNonFinite) ++counters_.rejected_non_finite;
       if (status == TickStatus::kRejectedImplausible) ++counters_.rejected_implausible;
@@ -318,6 +356,28 @@ class BlendedFilter {
   }
 
   static bool finite(Scalar v) { return v == v && v - v == Scalar(0); }
+
+  // Keeps the last slope_frames_ used frames and, once there are that many in a row, sets
+  // ahead_y_ = y + lookahead_ x (their least-squares slope) and ahead_ (look-ahead evidence).
+  void remember(const Scalar* y) {
+    ahead_ = false;
+    if (slope_frames_ == 0) return;
+    for (int o = 0; o < kDo; ++o)
+      recent_[recent_next_][o] = y[o];
+    recent_next_ = recent_next_ + 1 < slope_frames_ ? recent_next_ + 1 : 0;
+    if (recent_count_ < slope_frames_) ++recent_count_;
+    if (recent_count_ < slope_frames_) return;
+    for (int o = 0; o < kDo; ++o) {
+      Scalar slope = Scalar(0);
+      for (int i = 0; i < slope_frames_; ++i) {  // oldest first: the ring starts at recent_next_
+        const int k =
+            recent_next_ + i < slope_frames_ ? recent_next_ + i : recent_next_ + i - slope_frames_;
+        slope += slope_w_[i] * recent_[k][o];
+      }
+      ahead_y_[o] = y[o] + lookahead_ * slope;
+    }
+    ahead_ = true;
+  }
 
   static void cholesky(const Scalar (&A)[kDo][kDo], Scalar (&Lo)[kDo][kDo]) {
     for (int i = 0; i < kDo; ++i) {
@@ -381,12 +441,18 @@ class BlendedFilter {
       return blend_posterior(y);
     } else {
       for (int c = 0; c < kC; ++c)
-        logit[c] = log_prior_[c] + loglik_[c];
+        logit[c] = log_prior_[c] + evidence(c);
     }
     Scalar p[kC];
     const Scalar sum = shifted_exp(logit, kC, p);
     for (int c = 0; c < kC; ++c)
       set_probability(c, p[c] / sum);
+  }
+
+  // Class c's prior predictive log-likelihood of this frame: of the frame alone, or the mean of
+  // the frame's and the frame ahead's (FilterConfig::evidence_lookahead_ticks).
+  Scalar evidence(int c) const {
+    return ahead_ ? Scalar(0.5) * (loglik_[c] + loglik_ahead_[c]) : loglik_[c];
   }
 
   // e[h] = exp(lg[h] - max lg) for h < n, and their sum (>= 1): the softmax numerators.
@@ -416,7 +482,7 @@ class BlendedFilter {
     int first[kH], second[kH];
     int nh = 0;
     for (int c = 0; c < kC; ++c, ++nh) {
-      lg[nh] = log_pure_prior_[c] + loglik_[c];
+      lg[nh] = log_pure_prior_[c] + evidence(c);
       share[nh] = Scalar(1);
       first[nh] = c;
       second[nh] = c;
@@ -426,16 +492,13 @@ class BlendedFilter {
       for (int b = a + 1; b < kC; ++b, ++pr) {
         for (int l = 1; l <= blend_levels_; ++l, ++nh) {
           const Scalar al = static_cast<Scalar>(l) / static_cast<Scalar>(blend_levels_ + 1);
-          const Scalar ua = (Scalar(1) - al) * (Scalar(1) - al), ub = al * al;
-          Scalar A[kDo][kDo];
-          Scalar m[kDo];
-          for (int i = 0; i < kDo; ++i) {
-            m[i] = (Scalar(1) - al) * pmean_[a][i] + al * pmean_[b][i];
-            for (int j = 0; j < kDo; ++j)
-              A[i][j] = ua * pcov_[a][i][j] + ub * pcov_[b][i][j] + N_[i][j];
+          Scalar ll = Scalar(0), ll_ahead = Scalar(0);
+          bool ok = blend_loglik(pmean_, pcov_, a, b, al, y, &ll);
+          if (ahead_) {
+            ok = ok && blend_loglik(pmean_ahead_, pcov_ahead_, a, b, al, ahead_y_, &ll_ahead);
+            ll = Scalar(0.5) * (ll + ll_ahead);
           }
-          Scalar ll = Scalar(0);
-          lg[nh] = gaussian_loglik(A, m, y, &ll) ? log_pair_prior_[pr] + ll : Scalar(-1e30);
+          lg[nh] = ok ? log_pair_prior_[pr] + ll : Scalar(-1e30);
           share[nh] = Scalar(1) - al;
           first[nh] = a;
           second[nh] = b;
@@ -451,6 +514,21 @@ class BlendedFilter {
     }
     for (int c = 0; c < kC; ++c)
       set_probability(c, q[c] / sum);
+  }
+
+  // log N(y; (1 - al) m_a + al m_b, (1 - al)^2 C_a + al^2 C_b + N) + const, from the classes'
+  // predictive means pm and covariances pc (without N); false if it cannot be factored.
+  bool blend_loglik(const Scalar (&pm)[kC][kDo], const Scalar (&pc)[kC][kDo][kDo], int a, int b,
+                    Scalar al, const Scalar* y, Scalar* ll) const {
+    const Scalar ua = (Scalar(1) - al) * (Scalar(1) - al), ub = al * al;
+    Scalar A[kDo][kDo];
+    Scalar m[kDo];
+    for (int i = 0; i < kDo; ++i) {
+      m[i] = (Scalar(1) - al) * pm[a][i] + al * pm[b][i];
+      for (int j = 0; j < kDo; ++j)
+        A[i][j] = ua * pc[a][i][j] + ub * pc[b][i][j] + N_[i][j];
+    }
+    return gaussian_loglik(A, m, y, ll);
   }
 
   // log N(y; mean, A) + Do/2 log(2 pi), by the Cholesky factor of A. False on a zero or
@@ -561,7 +639,46 @@ class BlendedFilter {
       for (int b = 0; b < kDo; ++b)
         Sm[a][b] = C[a][b] + N_[a][b];
     }
-    return gaussian_loglik(Sm, pmean, y, &loglik_[c]);
+    if (!gaussian_loglik(Sm, pmean, y, &loglik_[c])) return false;
+    return !ahead_ || ahead_evidence(c);
+  }
+
+  // The look-ahead evidence of class c (FilterConfig::evidence_lookahead_ticks): pmean_ahead_,
+  // pcov_ahead_ and loglik_ahead_ = log N(ahead_y_; m, C + N), as in innovation() but with each
+  // member's training demo read at its phase lookahead_ ticks on. False when the numbers are
+  // broken.
+  bool ahead_evidence(int c) {
+    const int off = offset(c);
+    const int n = members(c);
+    const blob::ArrayView<float>& prior = view_.ensemble[c];
+    Scalar mean[kDo];
+    for (int o = 0; o < kDo; ++o)
+      mean[o] = Scalar(0);
+    for (int j = 0; j < n; ++j) {
+      const Scalar* x = X_[off + j];
+      Scalar at = x[0] + lookahead_ * x[1];
+      at = at < Scalar(0) ? Scalar(0) : (at > Scalar(1) ? Scalar(1) : at);
+      Scalar phi[kB];
+      basis(at, phi);
+      float w0[kDo * kB];
+      prior.copy_row(static_cast<std::uint32_t>(j), 2u, static_cast<std::uint32_t>(kDo * kB), w0);
+      for (int o = 0; o < kDo; ++o) {
+        Scalar acc = Scalar(0);
+        for (int b = 0; b < kB; ++b)
+          acc += phi[b] * static_cast<Scalar>(w0[o * kB + b]);
+        G_[j][o] = acc;
+        mean[o] += acc;
+      }
+    }
+    Scalar(&C)[kDo][kDo] = pcov_ahead_[c];
+    centred_covariance(G_, n, mean, nullptr, C);
+    Scalar Sm[kDo][kDo];
+    for (int a = 0; a < kDo; ++a) {
+      pmean_ahead_[c][a] = mean[a];
+      for (int b = 0; b < kDo; ++b)
+        Sm[a][b] = C[a][b] + N_[a][b];
+    }
+    return gaussian_loglik(Sm, mean, ahead_y_, &loglik_ahead_[c]);
   }
 
   // The EnKF update of class c's sub-ensemble, scaled by its class probability (innovation()
@@ -719,6 +836,20 @@ class BlendedFilter {
   // Each class's prior predictive mean and covariance of this frame (without N), for the blends.
   Scalar pmean_[kC][kDo] = {};
   Scalar pcov_[kC][kDo][kDo] = {};
+  // The same for the frame ahead (FilterConfig::evidence_lookahead_ticks), and its evidence.
+  Scalar pmean_ahead_[kC][kDo] = {};
+  Scalar pcov_ahead_[kC][kDo][kDo] = {};
+  Scalar loglik_ahead_[kC] = {};
+  // The last used frames (a ring, oldest at recent_next_ once full), the slope's weights, and the
+  // frame ahead.
+  Scalar recent_[kMaxSlopeFrames][kDo] = {};
+  Scalar slope_w_[kMaxSlopeFrames] = {};
+  Scalar ahead_y_[kDo] = {};
+  Scalar lookahead_ = Scalar(0);  // ticks
+  int slope_frames_ = 0;          // 0: no look-ahead evidence
+  int recent_count_ = 0;
+  int recent_next_ = 0;
+  bool ahead_ = false;    // this frame's look-ahead evidence is on
   Scalar G_[kEmax][kDo];  // update gains; scratch of the class evidence before that
   Scalar P_[kDo][kS];
   Scalar xmean_[kS];
