@@ -138,10 +138,9 @@ TEST(TinyModel, ClassEvidenceTellsClassesThatDifferOnlyInTiming) {
   }
 }
 
-// Two classes whose o0 sits at level 0 (k0) and 1 (k1) all through the hug. A person a quarter
-// of the way from k0 to k1 (as in a change of hug) is explained by the blend alpha = 1/4 of the
-// pair, so with the blend hypotheses p(k1) is 1/4; the pure-class evidence can only say k0.
-TEST(TinyModel, BlendHypothesesReadAFrameBetweenTwoClasses) {
+// The toy model with two classes whose o0 sits at level 0 (k0) and 1 (k1) all through the hug
+// (each member 1 % off), o1 at 0, even priors and evidence noise (1 cm)^2.
+bbip::host::TrainedModel two_level_model() {
   bbip::host::TrainedModel m = toy_model();
   const int B = m.basis;
   for (int c = 0; c < 2; ++c) {
@@ -155,6 +154,24 @@ TEST(TinyModel, BlendHypothesesReadAFrameBetweenTwoClasses) {
   }
   m.class_priors.setConstant(0.5);
   m.evidence_noise = Eigen::Matrix2d::Identity() * 1e-4;
+  return m;
+}
+
+// The model's basis functions summed at a phase (about 1 in the middle of the hug).
+double sum_of_basis(const bbip::host::TrainedModel& m, double phase) {
+  double sum = 0;
+  for (int b = 0; b < m.basis; ++b) {
+    const double d = phase - m.basis_centres(b);
+    sum += std::exp(-d * d / (2 * m.basis_width));
+  }
+  return sum;
+}
+
+// Two classes whose o0 sits at level 0 (k0) and 1 (k1) all through the hug. A person a quarter
+// of the way from k0 to k1 (as in a change of hug) is explained by the blend alpha = 1/4 of the
+// pair, so with the blend hypotheses p(k1) is 1/4; the pure-class evidence can only say k0.
+TEST(TinyModel, BlendHypothesesReadAFrameBetweenTwoClasses) {
+  const bbip::host::TrainedModel m = two_level_model();
   const auto bytes = m.to_blob();
   // The basis functions sum to about 1 in the middle of the hug, so o0 is about the level there;
   // y is 1/4 of the way between the two classes' predictions at the filter's phase.
@@ -170,11 +187,7 @@ TEST(TinyModel, BlendHypothesesReadAFrameBetweenTwoClasses) {
     ASSERT_EQ(f->init(bytes.data(), bytes.size(), cfg), bbip::blob::Status::kOk);
     Filter::Output out;
     for (int i = 0; i < 40; ++i) {
-      double basis_sum = 0;
-      for (int b = 0; b < B; ++b) {
-        const double d = static_cast<double>(out.phase) - m.basis_centres(b);
-        basis_sum += std::exp(-d * d / (2 * m.basis_width));
-      }
+      const double basis_sum = sum_of_basis(m, static_cast<double>(out.phase));
       const float y[2] = {static_cast<float>(0.25 * basis_sum), 0.0f};
       ASSERT_EQ(f->tick(y, &out), bbip::fw::TickStatus::kUpdated);
     }
@@ -194,19 +207,7 @@ TEST(TinyModel, BlendHypothesesReadAFrameBetweenTwoClasses) {
 // still at a quarter reads 1/4 with or without the look-ahead. A missing frame restarts the slope,
 // so the next frames read the frame alone until the slope has its frames again.
 TEST(TinyModel, LookAheadEvidenceReadsWhereTheFrameIsGoing) {
-  bbip::host::TrainedModel m = toy_model();
-  const int B = m.basis;
-  for (int c = 0; c < 2; ++c) {
-    auto& e = m.ensembles[static_cast<std::size_t>(c)];
-    for (Eigen::Index j = 0; j < e.rows(); ++j) {
-      for (int b = 0; b < B; ++b) {
-        e(j, 2 + b) = static_cast<double>(c) * (1.0 + 0.01 * static_cast<double>(j % 5 - 2));
-        e(j, 2 + B + b) = 0.01 * static_cast<double>(j % 3 - 1);
-      }
-    }
-  }
-  m.class_priors.setConstant(0.5);
-  m.evidence_noise = Eigen::Matrix2d::Identity() * 1e-4;
+  const bbip::host::TrainedModel m = two_level_model();
   const auto bytes = m.to_blob();
   // p(k1) after 40 ticks of a person at level(i) (times the basis sum at the filter's phase),
   // with a missing frame at tick `gap` (none if negative).
@@ -218,11 +219,7 @@ TEST(TinyModel, LookAheadEvidenceReadsWhereTheFrameIsGoing) {
     EXPECT_EQ(f->init(bytes.data(), bytes.size(), cfg), bbip::blob::Status::kOk);
     Filter::Output out;
     for (int i = 0; i < 40; ++i) {
-      double basis_sum = 0;
-      for (int b = 0; b < B; ++b) {
-        const double d = static_cast<double>(out.phase) - m.basis_centres(b);
-        basis_sum += std::exp(-d * d / (2 * m.basis_width));
-      }
+      const double basis_sum = sum_of_basis(m, static_cast<double>(out.phase));
       const double level = 0.25 - speed * static_cast<double>(39 - i);
       const float y[2] = {static_cast<float>(level * basis_sum), 0.0f};
       const auto st = f->tick(i == gap ? nullptr : y, &out);

@@ -616,31 +616,43 @@ class BlendedFilter {
         H_[off + j][o] = acc;
         hmean[o] += acc;
       }
-      if (prior_evidence_) {
-        float w0[kDo * kB];
-        prior.copy_row(static_cast<std::uint32_t>(j), 2u, static_cast<std::uint32_t>(kDo * kB), w0);
-        for (int o = 0; o < kDo; ++o) {
-          Scalar acc = Scalar(0);
-          for (int b = 0; b < kB; ++b)
-            acc += phi[b] * static_cast<Scalar>(w0[o * kB + b]);
-          G_[j][o] = acc;
-          pmean[o] += acc;
-        }
-      }
+      if (prior_evidence_) demo_observation(prior, j, phi, G_[j], pmean);
     }
     Scalar Sm[kDo][kDo];
     centred_covariance(H_ + off, n, hmean, R_, Sm);  // H_ rows become HA
     if (!cholesky_positive(Sm, Ls_[c])) return false;
     if (!prior_evidence_) return true;
-    Scalar(&C)[kDo][kDo] = pcov_[c];
-    centred_covariance(G_, n, pmean, nullptr, C);
+    if (!prior_predictive(n, pmean, pmean_[c], pcov_[c], y, &loglik_[c])) return false;
+    return !ahead_ || ahead_evidence(c);
+  }
+
+  // Member j's training demo (its prior weights, read from the blob in place) at the basis values
+  // phi: its observed DoFs into row, and added to sum.
+  static void demo_observation(const blob::ArrayView<float>& prior, int j, const Scalar (&phi)[kB],
+                               Scalar* row, Scalar* sum) {
+    float w0[kDo * kB];
+    prior.copy_row(static_cast<std::uint32_t>(j), 2u, static_cast<std::uint32_t>(kDo * kB), w0);
+    for (int o = 0; o < kDo; ++o) {
+      Scalar acc = Scalar(0);
+      for (int b = 0; b < kB; ++b)
+        acc += phi[b] * static_cast<Scalar>(w0[o * kB + b]);
+      row[o] = acc;
+      sum[o] += acc;
+    }
+  }
+
+  // A class's prior predictive from its n members' demo observations in G_ and their sum: mean m,
+  // covariance C (without N), and ll = log N(y; m, C + N). False when the numbers are broken.
+  bool prior_predictive(int n, Scalar* sum, Scalar (&m)[kDo], Scalar (&C)[kDo][kDo],
+                        const Scalar* y, Scalar* ll) {
+    centred_covariance(G_, n, sum, nullptr, C);  // sum becomes the mean
+    Scalar Sm[kDo][kDo];
     for (int a = 0; a < kDo; ++a) {
-      pmean_[c][a] = pmean[a];
+      m[a] = sum[a];
       for (int b = 0; b < kDo; ++b)
         Sm[a][b] = C[a][b] + N_[a][b];
     }
-    if (!gaussian_loglik(Sm, pmean, y, &loglik_[c])) return false;
-    return !ahead_ || ahead_evidence(c);
+    return gaussian_loglik(Sm, sum, y, ll);
   }
 
   // The look-ahead evidence of class c (FilterConfig::evidence_lookahead_ticks): pmean_ahead_,
@@ -660,25 +672,9 @@ class BlendedFilter {
       at = at < Scalar(0) ? Scalar(0) : (at > Scalar(1) ? Scalar(1) : at);
       Scalar phi[kB];
       basis(at, phi);
-      float w0[kDo * kB];
-      prior.copy_row(static_cast<std::uint32_t>(j), 2u, static_cast<std::uint32_t>(kDo * kB), w0);
-      for (int o = 0; o < kDo; ++o) {
-        Scalar acc = Scalar(0);
-        for (int b = 0; b < kB; ++b)
-          acc += phi[b] * static_cast<Scalar>(w0[o * kB + b]);
-        G_[j][o] = acc;
-        mean[o] += acc;
-      }
+      demo_observation(prior, j, phi, G_[j], mean);
     }
-    Scalar(&C)[kDo][kDo] = pcov_ahead_[c];
-    centred_covariance(G_, n, mean, nullptr, C);
-    Scalar Sm[kDo][kDo];
-    for (int a = 0; a < kDo; ++a) {
-      pmean_ahead_[c][a] = mean[a];
-      for (int b = 0; b < kDo; ++b)
-        Sm[a][b] = C[a][b] + N_[a][b];
-    }
-    return gaussian_loglik(Sm, mean, ahead_y_, &loglik_ahead_[c]);
+    return prior_predictive(n, mean, pmean_ahead_[c], pcov_ahead_[c], ahead_y_, &loglik_ahead_[c]);
   }
 
   // The EnKF update of class c's sub-ensemble, scaled by its class probability (innovation()
