@@ -356,6 +356,7 @@ class BlendedFilter {
   }
 
   static bool finite(Scalar v) { return v == v && v - v == Scalar(0); }
+  static Scalar clamp(Scalar v, Scalar lo, Scalar hi) { return v < lo ? lo : (v > hi ? hi : v); }
 
   // Keeps the last slope_frames_ used frames and, once there are that many in a row, sets
   // ahead_y_ = y + lookahead_ x (their least-squares slope) and ahead_ (look-ahead evidence).
@@ -411,7 +412,7 @@ class BlendedFilter {
       const Scalar z = q_sqrt_ * rng_.template normal<Scalar>();
       Scalar phase = x[0] + x[1] + Scalar(0.5) * z;
       x[1] = x[1] + z;
-      x[0] = phase < Scalar(0) ? Scalar(0) : (phase > Scalar(1) ? Scalar(1) : phase);
+      x[0] = clamp(phase, Scalar(0), Scalar(1));
     }
   }
 
@@ -669,7 +670,7 @@ class BlendedFilter {
     for (int j = 0; j < n; ++j) {
       const Scalar* x = X_[off + j];
       Scalar at = x[0] + lookahead_ * x[1];
-      at = at < Scalar(0) ? Scalar(0) : (at > Scalar(1) ? Scalar(1) : at);
+      at = clamp(at, Scalar(0), Scalar(1));
       Scalar phi[kB];
       basis(at, phi);
       demo_observation(prior, j, phi, G_[j], mean);
@@ -762,8 +763,8 @@ class BlendedFilter {
         for (int s = 0; s < kS; ++s)
           x[s] += g * p[s];
       }
-      x[0] = x[0] < Scalar(0) ? Scalar(0) : (x[0] > Scalar(1) ? Scalar(1) : x[0]);
-      x[1] = x[1] < Scalar(0) ? Scalar(0) : (x[1] > vmax_[c] ? vmax_[c] : x[1]);
+      x[0] = clamp(x[0], Scalar(0), Scalar(1));
+      x[1] = clamp(x[1], Scalar(0), vmax_[c]);
     }
     return true;
   }
@@ -791,7 +792,7 @@ class BlendedFilter {
       vel_mean[c] = vel;
       spread[c] = detmath::sqrt(var / static_cast<Scalar>(n - 1));
       Scalar at = ph + vel * static_cast<Scalar>(config_.phase_lookahead_ticks);
-      at = at < Scalar(0) ? Scalar(0) : (at > Scalar(1) ? Scalar(1) : at);
+      at = clamp(at, Scalar(0), Scalar(1));
       Scalar phi[kB];
       basis(at, phi);
       // Mean controlled weights, summed row by row (contiguous, vectorisable, serial over j).
