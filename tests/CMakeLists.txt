@@ -124,7 +124,7 @@ add_test(NAME golden.switching_replay
           $<TARGET_FILE:bbip> ${PROJECT_SOURCE_DIR}/codegen/models/hug_default.blob ${_golden}
           ${CMAKE_CURRENT_BINARY_DIR}/golden_replay.csv)
 # The same demo with the frame-alone evidence (no look-ahead) gives, bit for bit, what the
-# default gave before the look-ahead and its 3-tick smoothing were added (commit 751a611's golden
+# default gave before the look-ahead and its smoothing were added (commit 751a611's golden
 # file), and with the pure-class evidence too (no blend hypotheses) what it gave before the blends
 # were added (commit 0ef77cf's): --evidence-lookahead 0 --class-smoothing 0 and --class-blends 0
 # are those evidences, unchanged.

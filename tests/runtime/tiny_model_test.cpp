@@ -2,6 +2,7 @@
 // (tests/CMakeLists.txt), running through the same firmware filter.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <vector>
@@ -12,6 +13,10 @@
 #include "bbip/model/toy/model_dims.hpp"
 
 namespace {
+
+// The toy's demos last about 1 s (120 ticks), a fifth of a hug, so the look-ahead evidence is
+// scaled alike where a test reads its frames: 24 ticks (the default, 0.2 s) become 5.
+constexpr float kToyLookahead = 5.0f;
 
 using Dims = bbip::model::toy::Dims;
 using Filter = bbip::fw::BlendedFilter<Dims, float>;
@@ -115,6 +120,7 @@ TEST(TinyModel, ClassEvidenceTellsClassesThatDifferOnlyInTiming) {
       auto f = std::make_unique<Filter>();
       bbip::fw::FilterConfig cfg;
       cfg.class_evidence = evidence;
+      cfg.evidence_lookahead_ticks = kToyLookahead;
       ASSERT_EQ(f->init(bytes.data(), bytes.size(), cfg), bbip::blob::Status::kOk);
       // Demo speed: the class's mean phase velocity; stop at the top of the class's bump.
       const double vel = m.phase_priors(cls, 2);
@@ -203,9 +209,9 @@ TEST(TinyModel, BlendHypothesesReadAFrameBetweenTwoClasses) {
 
 // The same two classes. A person moving steadily from k0 towards k1, a quarter of the way there
 // and 0.02 (of the distance) a tick on: the frame alone reads the blend alpha = 1/4, and the frame
-// ahead (24 ticks on, about 3/4 of the way) moves the posterior on towards k1. A person standing
-// still at a quarter reads 1/4 with or without the look-ahead. A missing frame restarts the slope,
-// so the next frames read the frame alone until the slope has its frames again.
+// ahead (24 ticks on, 0.73 of the way) reads the blend alpha = 3/4. A person standing still at a
+// quarter reads 1/4 with or without the look-ahead. A missing frame restarts the slope, so the
+// next frames read the frame alone until the slope has its frames again.
 TEST(TinyModel, LookAheadEvidenceReadsWhereTheFrameIsGoing) {
   const bbip::host::TrainedModel m = two_level_model();
   const auto bytes = m.to_blob();
@@ -236,10 +242,75 @@ TEST(TinyModel, LookAheadEvidenceReadsWhereTheFrameIsGoing) {
       "p(k1): moving %.4f (frame alone %.4f), still %.4f, 3 / 9 frames after a gap %.4f / %.4f\n",
       moving, moving_frame_alone, still, after_gap, gap_refilled);
   EXPECT_NEAR(moving_frame_alone, 0.25, 0.03);
-  EXPECT_GT(moving, 0.4);
+  EXPECT_NEAR(moving, 0.75, 0.03);
   EXPECT_NEAR(still, 0.25, 0.03);
   EXPECT_NEAR(after_gap, 0.25, 0.03);
-  EXPECT_GT(gap_refilled, 0.4);
+  EXPECT_NEAR(gap_refilled, 0.75, 0.03);
+}
+
+// The frame ahead is a straight line, y + T v, so where a motion slows down it overshoots the
+// demo's curve. Each member's demo is extrapolated the same way, so a person who follows a class's
+// demo exactly still reads that class there. Here o0 rises and slows down in k1 (weights 0, 2.4,
+// 4, 4.8, 5) and runs 0.3 above it all the way in k0 (about 0.5: 50 times the evidence noise's
+// sigma); o1 is the same ramp in both and pins the phase. Reading k1's demo at phase + T (on its
+// curve) against the overshooting line hands the frame to the blends towards k0: p(k1) 0.76 at
+// the look-ahead below and 0.60 at twice it (the look-ahead as it was before the extrapolation).
+TEST(TinyModel, LookAheadExtrapolatesTheDemosLikeTheFrame) {
+  bbip::host::TrainedModel m = toy_model();
+  const int B = m.basis;
+  const double curve[5] = {0.0, 2.4, 4.0, 4.8, 5.0};
+  const double ramp[5] = {0.0, 0.25, 0.5, 0.75, 1.0};
+  for (int c = 0; c < 2; ++c) {
+    auto& e = m.ensembles[static_cast<std::size_t>(c)];
+    for (Eigen::Index j = 0; j < e.rows(); ++j) {
+      for (int b = 0; b < B; ++b) {
+        e(j, 2 + b) =
+            (curve[b] + (c == 0 ? 0.3 : 0.0)) * (1.0 + 0.001 * static_cast<double>(j % 5 - 2));
+        e(j, 2 + B + b) = ramp[b];
+      }
+    }
+  }
+  m.class_priors.setConstant(0.5);
+  m.evidence_noise = Eigen::Matrix2d::Identity() * 1e-4;
+  const auto bytes = m.to_blob();
+  auto demo = [&](double phase, int o) {
+    double acc = 0;
+    for (int b = 0; b < B; ++b) {
+      const double d = phase - m.basis_centres(b);
+      acc += std::exp(-d * d / (2 * m.basis_width)) * (o == 0 ? curve[b] : ramp[b]);
+    }
+    return acc;
+  };
+  // The lowest p(k1) from phase 0.4 to 0.8, where the motion slows down most (its speed halves),
+  // while a person follows k1's demo at its mean speed.
+  auto lowest = [&](float lookahead) {
+    auto f = std::make_unique<Filter>();
+    bbip::fw::FilterConfig cfg;
+    cfg.evidence_lookahead_ticks = lookahead;
+    cfg.class_smoothing_ticks = 0.0f;  // this frame's posterior, not a low-pass of the last ones
+    EXPECT_EQ(f->init(bytes.data(), bytes.size(), cfg), bbip::blob::Status::kOk);
+    const double vel = m.phase_priors(1, 2);
+    const int ticks = static_cast<int>(0.8 / vel);
+    Filter::Output out;
+    double low = 1.0;
+    for (int i = 0; i < ticks; ++i) {
+      const float y[2] = {static_cast<float>(demo(vel * i, 0)),
+                          static_cast<float>(demo(vel * i, 1))};
+      EXPECT_EQ(f->tick(y, &out), bbip::fw::TickStatus::kUpdated);
+      if (vel * i >= 0.4) low = std::min(low, static_cast<double>(out.class_probability[1]));
+    }
+    return low;
+  };
+  const double ahead = lowest(kToyLookahead);
+  const double ahead_long = lowest(2 * kToyLookahead);
+  const double frame_alone = lowest(0.0f);
+  std::printf(
+      "lowest p(k1) following k1's demo as it slows: look-ahead %.4f (twice as far %.4f), frame "
+      "alone %.4f\n",
+      ahead, ahead_long, frame_alone);
+  EXPECT_GT(frame_alone, 0.95);
+  EXPECT_GT(ahead, 0.95);
+  EXPECT_GT(ahead_long, 0.95);
 }
 
 }  // namespace

@@ -14,10 +14,10 @@
 //     of the frame (FilterConfig::class_evidence): by default the log prior plus the likelihood
 //     of the frame under the class's training demos, each read at its member's current phase
 //     (prior predictive; Gaussian with the model's evidence noise), with blends of two classes
-//     as hypotheses beside the pure ones (FilterConfig::class_blend_levels), each read both at
-//     the frame and at where the frame is heading (FilterConfig::evidence_lookahead_ticks); or
-//     the paper's reduced-rank LDA of the frame;
-//     low-passed over ticks (FilterConfig::class_smoothing_ticks, default 3);
+//     as hypotheses beside the pure ones (FilterConfig::class_blend_levels), all read at where
+//     the frame is heading: the frame and the demos extrapolated alike
+//     (FilterConfig::evidence_lookahead_ticks); or the paper's reduced-rank LDA of the frame;
+//     low-passed over ticks (FilterConfig::class_smoothing_ticks, default 5);
 //  4. per class, a stochastic EnKF update of that sub-ensemble with the gain scaled by the class
 //     probability: x_j += p_c K_c (y + e_j - h(x_j)), e_j ~ N(0, R), K_c from the sub-ensemble;
 //     then phase clipped to [0, 1] and phase velocity to [0, 3 x the class's mean];
@@ -99,9 +99,9 @@ struct FilterConfig {
   // moves them a = 1 - exp(-1/tau) of the way to this frame's posterior. 0 = none (the paper's
   // per-frame posterior). The look-ahead evidence (below) reads the slope of the last frames, so
   // the mocap noise in it makes the posterior, and the blended command, jitter from tick to
-  // tick; 3 ticks (25 ms) takes that out and costs no error (docs/runtime.md has the
-  // measurements). Joint speed limits belong to the safety gate either way.
-  float class_smoothing_ticks = 3.0f;
+  // tick; 5 ticks (42 ms) takes that out at a small cost in switching error (docs/runtime.md
+  // has the measurements). Joint speed limits belong to the safety gate either way.
+  float class_smoothing_ticks = 5.0f;
   // Blends as hypotheses of the prior predictive evidence (the paper, Sec. I: an interaction can
   // be a blend of discrete ones; a person who changes hug passes through them). For every class
   // pair (a, b) and alpha = l / (L + 1), l = 1..L: the frame's likelihood under
@@ -110,15 +110,17 @@ struct FilterConfig {
   // a and b as (1 - alpha, alpha). 0 = pure classes only; at most kMaxClassBlendLevels. Not used
   // by the LDA evidence.
   int class_blend_levels = 3;
-  // The prior predictive evidence also reads where the frame is heading: the frame T ticks on,
-  // y + T v (v the least-squares slope per tick over the last evidence_slope_frames frames),
-  // against each class's demos at its members' phases T ticks on (phase + T x phase velocity).
-  // Every hypothesis (pure class or blend) scores the mean of its log-likelihoods of the frame
-  // now and ahead. A person answers the robot about a reaction time late, so the robot's
+  // The prior predictive evidence reads where the frame is heading instead of where it is: the
+  // frame T ticks on, y + T v (v the least-squares slope per tick over the last n =
+  // evidence_slope_frames frames), against each member's training demo d extrapolated the same
+  // way from the member's phase: d(phase) + (T / k) (d(phase) - d(phase - k x phase velocity)),
+  // k = n - 1 ticks, the slope's span. Both sides are straight lines, so a hand slowing into its
+  // placement overshoots on both alike. Every hypothesis (pure class or blend) is scored on that
+  // frame ahead alone. A person answers the robot about a reaction time late, so the robot's
   // response is better told by where their hands are going than by where they are (docs/
-  // runtime.md, "Class evidence"). 0 = the frame alone (the evidence before this option, bit for
-  // bit). Until that many consecutive frames have been used (after a reset, a missing or a
-  // rejected frame) the frame alone is read. Not used by the LDA evidence.
+  // runtime.md, "Class evidence"). 0 = the frame itself (bit for bit the evidence before the
+  // look-ahead). Until n consecutive frames have been used (after a reset, a missing or a
+  // rejected frame) the frame itself is read. Not used by the LDA evidence.
   float evidence_lookahead_ticks = 24.0f;  // 0.2 s at 120 Hz
   int evidence_slope_frames = 6;           // 2..kMaxSlopeFrames
   float max_abs_observation = 10.0f;       // |y| beyond this (m) is physically impossible: rejected
@@ -260,6 +262,8 @@ class BlendedFilter {
         slope_w_[i] = (static_cast<Scalar>(i) - mid) / den;
       slope_frames_ = n;
       lookahead_ = static_cast<Scalar>(config_.evidence_lookahead_ticks);
+      ahead_span_ = static_cast<Scalar>(n - 1);
+      ahead_gain_ = lookahead_ / ahead_span_;
     }
     smoothing_ = config_.class_smoothing_ticks > 0.0f;
     smooth_a_ = smoothing_
@@ -320,7 +324,6 @@ class BlendedFilter {
       if (!ok) status = fault();
     } else {
       recent_count_ = 0;  // a gap: the slope starts again
-      ahead_ = false;
       if (status == TickStatus::kPredictOnly) ++counters_.predict_only;
       if (status == TickStatus::kRejectedNonFinite) ++counters_.rejected_non_finite;
       if (status == TickStatus::kRejectedImplausible) ++counters_.rejected_implausible;
@@ -442,7 +445,7 @@ class BlendedFilter {
       return blend_posterior(y);
     } else {
       for (int c = 0; c < kC; ++c)
-        logit[c] = log_prior_[c] + evidence(c);
+        logit[c] = log_prior_[c] + loglik_[c];
     }
     Scalar p[kC];
     const Scalar sum = shifted_exp(logit, kC, p);
@@ -450,11 +453,9 @@ class BlendedFilter {
       set_probability(c, p[c] / sum);
   }
 
-  // Class c's prior predictive log-likelihood of this frame: of the frame alone, or the mean of
-  // the frame's and the frame ahead's (FilterConfig::evidence_lookahead_ticks).
-  Scalar evidence(int c) const {
-    return ahead_ ? Scalar(0.5) * (loglik_[c] + loglik_ahead_[c]) : loglik_[c];
-  }
+  // The frame the prior predictive evidence reads: the frame ahead when the look-ahead is on
+  // for this frame (remember()), else the frame itself.
+  const Scalar* evidence_frame(const Scalar* y) const { return ahead_ ? ahead_y_ : y; }
 
   // e[h] = exp(lg[h] - max lg) for h < n, and their sum (>= 1): the softmax numerators.
   static Scalar shifted_exp(const Scalar* lg, int n, Scalar* e) {
@@ -483,7 +484,7 @@ class BlendedFilter {
     int first[kH], second[kH];
     int nh = 0;
     for (int c = 0; c < kC; ++c, ++nh) {
-      lg[nh] = log_pure_prior_[c] + evidence(c);
+      lg[nh] = log_pure_prior_[c] + loglik_[c];
       share[nh] = Scalar(1);
       first[nh] = c;
       second[nh] = c;
@@ -493,12 +494,8 @@ class BlendedFilter {
       for (int b = a + 1; b < kC; ++b, ++pr) {
         for (int l = 1; l <= blend_levels_; ++l, ++nh) {
           const Scalar al = static_cast<Scalar>(l) / static_cast<Scalar>(blend_levels_ + 1);
-          Scalar ll = Scalar(0), ll_ahead = Scalar(0);
-          bool ok = blend_loglik(pmean_, pcov_, a, b, al, y, &ll);
-          if (ahead_) {
-            ok = ok && blend_loglik(pmean_ahead_, pcov_ahead_, a, b, al, ahead_y_, &ll_ahead);
-            ll = Scalar(0.5) * (ll + ll_ahead);
-          }
+          Scalar ll = Scalar(0);
+          const bool ok = blend_loglik(pmean_, pcov_, a, b, al, evidence_frame(y), &ll);
           lg[nh] = ok ? log_pair_prior_[pr] + ll : Scalar(-1e30);
           share[nh] = Scalar(1) - al;
           first[nh] = a;
@@ -589,12 +586,13 @@ class BlendedFilter {
 
   // Class c's predicted observations (HA, member-major, rows offset(c)..), their mean and the
   // Cholesky factor of the innovation covariance S = HA^T HA / (n - 1) + R. With the prior
-  // predictive class evidence also loglik_[c] = log N(y; m, C + N) (up to a constant common to
-  // all classes): m and C the mean and covariance over the members j of the observed DoFs of
-  // member j's training demo (the blob's prior weights, read in place) at member j's current
-  // phase, the same basis values as its prediction. The spread of the members' phases is in C, so
-  // an unsure phase widens the class's prediction. G_ is the scratch for those (it is free until
-  // update_class). False when the numbers are broken.
+  // predictive class evidence also loglik_[c] = log N(e; m, C + N) (up to a constant common to
+  // all classes), e the evidence frame (evidence_frame()): m and C the mean and covariance over
+  // the members j of the observed DoFs of member j's training demo (the blob's prior weights,
+  // read in place) at member j's current phase, the same basis values as its prediction, or
+  // extrapolated from there like the frame ahead (ahead_basis()). The spread of the members'
+  // phases is in C, so an unsure phase widens the class's prediction. G_ is the scratch for
+  // those (it is free until update_class). False when the numbers are broken.
   bool innovation(int c, const Scalar* y) {
     const int off = offset(c);
     const int n = members(c);
@@ -617,14 +615,31 @@ class BlendedFilter {
         H_[off + j][o] = acc;
         hmean[o] += acc;
       }
-      if (prior_evidence_) demo_observation(prior, j, phi, G_[j], pmean);
+      if (prior_evidence_ && ahead_) {
+        Scalar phi_ahead[kB];
+        ahead_basis(x, phi, phi_ahead);
+        demo_observation(prior, j, phi_ahead, G_[j], pmean);
+      } else if (prior_evidence_) {
+        demo_observation(prior, j, phi, G_[j], pmean);
+      }
     }
     Scalar Sm[kDo][kDo];
     centred_covariance(H_ + off, n, hmean, R_, Sm);  // H_ rows become HA
     if (!cholesky_positive(Sm, Ls_[c])) return false;
     if (!prior_evidence_) return true;
-    if (!prior_predictive(n, pmean, pmean_[c], pcov_[c], y, &loglik_[c])) return false;
-    return !ahead_ || ahead_evidence(c);
+    return prior_predictive(n, pmean, pmean_[c], pcov_[c], evidence_frame(y), &loglik_[c]);
+  }
+
+  // The basis values that read a member's demo where the frame ahead reads the person
+  // (FilterConfig::evidence_lookahead_ticks): a straight line through the demo at the member's
+  // phase and k = slope_frames_ - 1 ticks before it, T ticks on: (1 + T / k) phi(phase) -
+  // (T / k) phi(phase - k x phase velocity), with phi = basis(phase) already computed. Demo
+  // observations are linear in the basis values, so this is the demo extrapolated.
+  void ahead_basis(const Scalar* x, const Scalar (&phi)[kB], Scalar (&out)[kB]) const {
+    Scalar past[kB];
+    basis(clamp(x[0] - ahead_span_ * x[1], Scalar(0), Scalar(1)), past);
+    for (int b = 0; b < kB; ++b)
+      out[b] = (Scalar(1) + ahead_gain_) * phi[b] - ahead_gain_ * past[b];
   }
 
   // Member j's training demo (its prior weights, read from the blob in place) at the basis values
@@ -654,28 +669,6 @@ class BlendedFilter {
         Sm[a][b] = C[a][b] + N_[a][b];
     }
     return gaussian_loglik(Sm, sum, y, ll);
-  }
-
-  // The look-ahead evidence of class c (FilterConfig::evidence_lookahead_ticks): pmean_ahead_,
-  // pcov_ahead_ and loglik_ahead_ = log N(ahead_y_; m, C + N), as in innovation() but with each
-  // member's training demo read at its phase lookahead_ ticks on. False when the numbers are
-  // broken.
-  bool ahead_evidence(int c) {
-    const int off = offset(c);
-    const int n = members(c);
-    const blob::ArrayView<float>& prior = view_.ensemble[c];
-    Scalar mean[kDo];
-    for (int o = 0; o < kDo; ++o)
-      mean[o] = Scalar(0);
-    for (int j = 0; j < n; ++j) {
-      const Scalar* x = X_[off + j];
-      Scalar at = x[0] + lookahead_ * x[1];
-      at = clamp(at, Scalar(0), Scalar(1));
-      Scalar phi[kB];
-      basis(at, phi);
-      demo_observation(prior, j, phi, G_[j], mean);
-    }
-    return prior_predictive(n, mean, pmean_ahead_[c], pcov_ahead_[c], ahead_y_, &loglik_ahead_[c]);
   }
 
   // The EnKF update of class c's sub-ensemble, scaled by its class probability (innovation()
@@ -830,20 +823,19 @@ class BlendedFilter {
   Scalar hmean_[kC][kDo];
   Scalar Ls_[kC][kDo][kDo];
   Scalar loglik_[kC] = {};  // class evidence of this frame (prior predictive)
-  // Each class's prior predictive mean and covariance of this frame (without N), for the blends.
+  // Each class's prior predictive mean and covariance of the evidence frame (without N), for the
+  // blends.
   Scalar pmean_[kC][kDo] = {};
   Scalar pcov_[kC][kDo][kDo] = {};
-  // The same for the frame ahead (FilterConfig::evidence_lookahead_ticks), and its evidence.
-  Scalar pmean_ahead_[kC][kDo] = {};
-  Scalar pcov_ahead_[kC][kDo][kDo] = {};
-  Scalar loglik_ahead_[kC] = {};
   // The last used frames (a ring, oldest at recent_next_ once full), the slope's weights, and the
   // frame ahead.
   Scalar recent_[kMaxSlopeFrames][kDo] = {};
   Scalar slope_w_[kMaxSlopeFrames] = {};
   Scalar ahead_y_[kDo] = {};
-  Scalar lookahead_ = Scalar(0);  // ticks
-  int slope_frames_ = 0;          // 0: no look-ahead evidence
+  Scalar lookahead_ = Scalar(0);   // T, ticks
+  Scalar ahead_span_ = Scalar(0);  // k = slope_frames_ - 1, ticks
+  Scalar ahead_gain_ = Scalar(0);  // T / k
+  int slope_frames_ = 0;           // 0: no look-ahead evidence
   int recent_count_ = 0;
   int recent_next_ = 0;
   bool ahead_ = false;    // this frame's look-ahead evidence is on
