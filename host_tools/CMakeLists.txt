@@ -37,11 +37,11 @@ foreach(_blob IN LISTS BBIP_EXTRA_MODELS)
   math(EXPR _i "${_i} + 1")
 endforeach()
 configure_file(src/extra_models.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/extra_models.cpp @ONLY)
-add_library(bbip_replay STATIC src/replay.cpp src/eval.cpp src/promp.cpp
+add_library(bbip_replay STATIC src/replay.cpp src/eval.cpp src/promp.cpp src/filter_options.cpp
                                ${CMAKE_CURRENT_BINARY_DIR}/extra_models.cpp)
 target_include_directories(bbip_replay PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(bbip_replay
-  PUBLIC bbip_host bbip_firmware
+  PUBLIC bbip_host bbip_firmware CLI11::CLI11
   PRIVATE bbip_warnings bbip_model_hug_default bbip_model_hug_default_bip ${_extra_libs})
 target_compile_definitions(bbip_replay PRIVATE BBIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -15,6 +15,7 @@
 
 #include "bbip/host/config.hpp"
 #include "bbip/host/dataset.hpp"
+#include "bbip/host/filter_options.hpp"
 #include "bbip/host/model.hpp"
 #include "bbip/host/promp.hpp"
 #include "bbip/host/replay.hpp"
@@ -147,16 +148,10 @@ std::vector<ReplayResult> replay_by_subprocess(const fs::path& bbip, const fs::p
   for (std::size_t i = 0; i < tests.size(); ++i) {
     fs::create_symlink(fs::absolute(tests[i].demo->path), in / (std::to_string(i) + ".csv"));
   }
-  // Every filter option the methods set, so the subprocess runs the same configuration.
-  char opts[256];
-  std::snprintf(
-      opts, sizeof opts,
-      " --class-evidence %s --class-smoothing %.9g --class-blends %d"
-      " --evidence-lookahead %.9g --evidence-slope-frames %d --lookahead %.9g --seed %llu",
-      fc.class_evidence == fw::ClassEvidence::kLda ? "lda" : "prior",
-      static_cast<double>(fc.class_smoothing_ticks), fc.class_blend_levels,
-      static_cast<double>(fc.evidence_lookahead_ticks), fc.evidence_slope_frames,
-      static_cast<double>(fc.phase_lookahead_ticks), static_cast<unsigned long long>(fc.seed));
+  // Every filter option, so the subprocess runs the same configuration.
+  std::string opts;
+  for (const auto& a : filter_option_args(fc))
+    opts += " " + quote(a);
   const std::string cmd = quote(bbip) + " replay --model " + quote(blob) + " --demo " + quote(in) +
                           " --out " + quote(outdir) + opts + " > " + quote(dir / "replay.log") +
                           " 2>&1";

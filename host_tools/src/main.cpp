@@ -19,6 +19,7 @@
 #include "bbip/host/config.hpp"
 #include "bbip/host/dataset.hpp"
 #include "bbip/host/eval.hpp"
+#include "bbip/host/filter_options.hpp"
 #include "bbip/host/model.hpp"
 #include "bbip/host/replay.hpp"
 #include "bbip/host/synth.hpp"
@@ -334,34 +335,7 @@ int main(int argc, char** argv) {
       ->required();
   r->add_option("--demo", rp.demo, "a demo CSV, or a directory of them")->required();
   r->add_option("--out", rp.out, "predictions CSV (a directory when --demo is one)")->required();
-  r->add_option("--lookahead", rp.filter.phase_lookahead_ticks,
-                "phase look-ahead in ticks (actuator latency)")
-      ->capture_default_str();
-  static const std::map<std::string, bbip::fw::ClassEvidence> kClassEvidence = {
-      {"prior", bbip::fw::ClassEvidence::kPriorPredictive}, {"lda", bbip::fw::ClassEvidence::kLda}};
-  r->add_option("--class-evidence", rp.filter.class_evidence,
-                "class posterior of a frame: prior (default; each class's training demos at its "
-                "members' current phases) or lda (the paper's per-frame LDA)")
-      ->transform(CLI::CheckedTransformer(kClassEvidence, CLI::ignore_case));
-  r->add_option("--seed", rp.filter.seed, "filter noise seed")->capture_default_str();
-  r->add_option("--class-smoothing", rp.filter.class_smoothing_ticks,
-                "time constant in ticks of a low-pass on the class probabilities (0 = none)")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0f, 1200.0f));
-  r->add_option("--class-blends", rp.filter.class_blend_levels,
-                "blends per class pair among the prior predictive's hypotheses (0 = pure classes "
-                "only)")
-      ->capture_default_str()
-      ->check(CLI::Range(0, bbip::fw::kMaxClassBlendLevels));
-  r->add_option("--evidence-lookahead", rp.filter.evidence_lookahead_ticks,
-                "the prior predictive also reads the frame this many ticks ahead, by the slope of "
-                "the last frames (0 = the frame alone)")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0f, 240.0f));
-  r->add_option("--evidence-slope-frames", rp.filter.evidence_slope_frames,
-                "frames in that slope (least squares)")
-      ->capture_default_str()
-      ->check(CLI::Range(2, bbip::fw::kMaxSlopeFrames));
+  bbip::host::add_filter_options(*r, rp.filter);
 
   EvalOptions ev;
   auto* ev_cmd = app.add_subcommand(

@@ -3,12 +3,16 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
 #include "../tools/toy_dataset.hpp"
 #include "bbip/host/config.hpp"
 #include "bbip/host/dataset.hpp"
+#include "bbip/host/filter_options.hpp"
 #include "bbip/host/promp.hpp"
 #include "bbip/host/replay.hpp"
 #include "bbip/host/train.hpp"
@@ -147,6 +151,45 @@ TEST(ReplayEngine, KnowsWhichDimensionsAreCompiledIn) {
   TrainReport rep;
   const auto model = train(t.data, cfg, {}, &rep);
   EXPECT_FALSE(has_replay_engine(model.to_blob()));
+}
+
+// The subprocess replay (models of other dimensions) gets the evaluator's whole filter
+// configuration: every field, each set away from its default, written as arguments and parsed
+// back by the replay's own options comes back equal.
+TEST(Eval, FilterOptionsRoundTrip) {
+  bbip::fw::FilterConfig want;
+  want.seed = 12345678901234ull;
+  want.phase_lookahead_ticks = 2.5f;
+  want.class_evidence = bbip::fw::ClassEvidence::kLda;
+  want.class_smoothing_ticks = 1.0f / 3.0f;
+  want.class_blend_levels = 5;
+  want.evidence_lookahead_ticks = 17.25f;
+  want.evidence_slope_frames = 9;
+  want.max_abs_observation = 3.1f;
+  CLI::App app;
+  bbip::fw::FilterConfig got;
+  add_filter_options(app, got);
+  std::vector<std::string> args = filter_option_args(want);
+  std::reverse(args.begin(), args.end());  // CLI11 takes them last first
+  ASSERT_NO_THROW(app.parse(args));
+  EXPECT_EQ(got.seed, want.seed);
+  EXPECT_EQ(got.phase_lookahead_ticks, want.phase_lookahead_ticks);
+  EXPECT_EQ(got.class_evidence, want.class_evidence);
+  EXPECT_EQ(got.class_smoothing_ticks, want.class_smoothing_ticks);
+  EXPECT_EQ(got.class_blend_levels, want.class_blend_levels);
+  EXPECT_EQ(got.evidence_lookahead_ticks, want.evidence_lookahead_ticks);
+  EXPECT_EQ(got.evidence_slope_frames, want.evidence_slope_frames);
+  EXPECT_EQ(got.max_abs_observation, want.max_abs_observation);
+  // The evidence name is read in any case; another name is an error.
+  CLI::App app2;
+  bbip::fw::FilterConfig upper;
+  add_filter_options(app2, upper);
+  ASSERT_NO_THROW(app2.parse("--class-evidence LDA", false));
+  EXPECT_EQ(upper.class_evidence, bbip::fw::ClassEvidence::kLda);
+  CLI::App app3;
+  bbip::fw::FilterConfig bad;
+  add_filter_options(app3, bad);
+  EXPECT_THROW(app3.parse("--class-evidence foo", false), CLI::ValidationError);
 }
 
 }  // namespace

@@ -1,0 +1,82 @@
+#include "bbip/host/filter_options.hpp"
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+namespace bbip::host {
+
+namespace {
+
+// Every field of FilterConfig is an option here and an argument below. A field added to
+// FilterConfig changes its size: then add it to both, and to the round-trip test
+// (Eval.FilterOptionsRoundTrip).
+static_assert(sizeof(fw::FilterConfig) == 40,
+              "FilterConfig changed: update add_filter_options and filter_option_args");
+
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+}  // namespace
+
+void add_filter_options(CLI::App& cmd, fw::FilterConfig& fc) {
+  cmd.add_option("--lookahead", fc.phase_lookahead_ticks,
+                 "phase look-ahead in ticks (actuator latency)")
+      ->capture_default_str();
+  cmd.add_option_function<std::string>(
+         "--class-evidence",
+         [&fc](const std::string& v) {
+           fc.class_evidence =
+               v == "lda" ? fw::ClassEvidence::kLda : fw::ClassEvidence::kPriorPredictive;
+         },
+         "class posterior of a frame: prior (default; each class's training demos at its "
+         "members' current phases) or lda (the paper's per-frame LDA)")
+      ->transform(CLI::IsMember({"prior", "lda"}, CLI::ignore_case))  // "LDA" becomes "lda"
+      ->default_str(fc.class_evidence == fw::ClassEvidence::kLda ? "lda" : "prior");
+  cmd.add_option("--seed", fc.seed, "filter noise seed")->capture_default_str();
+  cmd.add_option("--class-smoothing", fc.class_smoothing_ticks,
+                 "time constant in ticks of a low-pass on the class probabilities (0 = none)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0f, 1200.0f));
+  cmd.add_option("--class-blends", fc.class_blend_levels,
+                 "blends per class pair among the prior predictive's hypotheses (0 = pure "
+                 "classes only)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, fw::kMaxClassBlendLevels));
+  cmd.add_option("--evidence-lookahead", fc.evidence_lookahead_ticks,
+                 "the prior predictive reads the frame this many ticks ahead, by the slope of the "
+                 "last frames, against the demos extrapolated alike (0 = the frame itself)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0f, 240.0f));
+  cmd.add_option("--evidence-slope-frames", fc.evidence_slope_frames,
+                 "frames in that slope (least squares)")
+      ->capture_default_str()
+      ->check(CLI::Range(2, fw::kMaxSlopeFrames));
+  cmd.add_option("--max-observation", fc.max_abs_observation,
+                 "an observed value beyond +-this (m) is rejected as implausible")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+}
+
+std::vector<std::string> filter_option_args(const fw::FilterConfig& fc) {
+  return {"--lookahead",
+          number(static_cast<double>(fc.phase_lookahead_ticks)),
+          "--class-evidence",
+          fc.class_evidence == fw::ClassEvidence::kLda ? "lda" : "prior",
+          "--seed",
+          std::to_string(fc.seed),
+          "--class-smoothing",
+          number(static_cast<double>(fc.class_smoothing_ticks)),
+          "--class-blends",
+          std::to_string(fc.class_blend_levels),
+          "--evidence-lookahead",
+          number(static_cast<double>(fc.evidence_lookahead_ticks)),
+          "--evidence-slope-frames",
+          std::to_string(fc.evidence_slope_frames),
+          "--max-observation",
+          number(static_cast<double>(fc.max_abs_observation))};
+}
+
+}  // namespace bbip::host
