@@ -442,7 +442,8 @@ class BlendedFilter {
         logit[c] = acc;
       }
     } else if (blend_levels_ > 0) {
-      return blend_posterior(y);
+      blend_posterior(y);  // sets the probabilities itself
+      return;
     } else {
       for (int c = 0; c < kC; ++c)
         logit[c] = log_prior_[c] + loglik_[c];
