@@ -1,16 +1,32 @@
 #include "bbip/host/filter_options.hpp"
 
 #include <CLI/CLI.hpp>
+#include <cstddef>
 #include <cstdio>
 
 namespace bbip::host {
 
 namespace {
 
+// How many fields an aggregate has: the most initialisers it takes (each AnyField converts to
+// whatever its field is).
+struct AnyField {
+  template <typename T>
+  operator T() const;  // only named in requires-expressions, never called
+};
+template <typename T, typename... F>
+constexpr std::size_t aggregate_fields() {
+  if constexpr (requires { T{F{}..., AnyField{}}; }) {
+    return aggregate_fields<T, F..., AnyField>();
+  } else {
+    return sizeof...(F);
+  }
+}
+
 // Every field of FilterConfig is an option here and an argument below. A field added to
-// FilterConfig changes its size: then add it to both, and to the round-trip test
+// FilterConfig stops the build here: then add it to both, and to the round-trip test
 // (Eval.FilterOptionsRoundTrip).
-static_assert(sizeof(fw::FilterConfig) == 40,
+static_assert(aggregate_fields<fw::FilterConfig>() == 8,
               "FilterConfig changed: update add_filter_options and filter_option_args");
 
 std::string number(double v) {
