@@ -29,6 +29,11 @@ constexpr std::size_t aggregate_fields() {
 static_assert(aggregate_fields<fw::FilterConfig>() == 8,
               "FilterConfig changed: update add_filter_options and filter_option_args");
 
+// The name of an evidence on the command line.
+const char* evidence_name(fw::ClassEvidence e) {
+  return e == fw::ClassEvidence::kLda ? "lda" : "prior";
+}
+
 std::string number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.9g", v);
@@ -44,13 +49,16 @@ void add_filter_options(CLI::App& cmd, fw::FilterConfig& fc) {
   cmd.add_option_function<std::string>(
          "--class-evidence",
          [&fc](const std::string& v) {
-           fc.class_evidence =
-               v == "lda" ? fw::ClassEvidence::kLda : fw::ClassEvidence::kPriorPredictive;
+           fc.class_evidence = v == evidence_name(fw::ClassEvidence::kLda)
+                                   ? fw::ClassEvidence::kLda
+                                   : fw::ClassEvidence::kPriorPredictive;
          },
          "class posterior of a frame: prior (default; each class's training demos at its "
          "members' current phases) or lda (the paper's per-frame LDA)")
-      ->transform(CLI::IsMember({"prior", "lda"}, CLI::ignore_case))  // "LDA" becomes "lda"
-      ->default_str(fc.class_evidence == fw::ClassEvidence::kLda ? "lda" : "prior");
+      ->transform(CLI::IsMember({evidence_name(fw::ClassEvidence::kPriorPredictive),
+                                 evidence_name(fw::ClassEvidence::kLda)},
+                                CLI::ignore_case))  // "LDA" becomes "lda"
+      ->default_str(evidence_name(fc.class_evidence));
   cmd.add_option("--seed", fc.seed, "filter noise seed")->capture_default_str();
   cmd.add_option("--class-smoothing", fc.class_smoothing_ticks,
                  "time constant in ticks of a low-pass on the class probabilities (0 = none)")
@@ -80,7 +88,7 @@ std::vector<std::string> filter_option_args(const fw::FilterConfig& fc) {
   return {"--lookahead",
           number(static_cast<double>(fc.phase_lookahead_ticks)),
           "--class-evidence",
-          fc.class_evidence == fw::ClassEvidence::kLda ? "lda" : "prior",
+          evidence_name(fc.class_evidence),
           "--seed",
           std::to_string(fc.seed),
           "--class-smoothing",

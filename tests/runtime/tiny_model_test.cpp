@@ -31,6 +31,17 @@ bbip::host::TrainedModel toy_model() {
   return bbip::host::TrainedModel::from_view(v);
 }
 
+// A curve over the hug from per-basis weights w (m.basis of them): sum_b phi_b(phase) w_b, the
+// toy model's basis functions at a phase.
+double basis_curve(const bbip::host::TrainedModel& m, double phase, const double* w) {
+  double acc = 0;
+  for (int b = 0; b < m.basis; ++b) {
+    const double d = phase - m.basis_centres(b);
+    acc += std::exp(-d * d / (2 * m.basis_width)) * w[b];
+  }
+  return acc;
+}
+
 TEST(TinyModel, GeneratedDimensions) {
   EXPECT_EQ(Dims::kClasses, 2);
   EXPECT_EQ(Dims::kObserved, 2);
@@ -106,13 +117,9 @@ TEST(TinyModel, ClassEvidenceTellsClassesThatDifferOnlyInTiming) {
   m.evidence_noise = Eigen::Matrix2d::Identity() * 1e-3;
   const auto bytes = m.to_blob();
 
+  const double flat[5] = {};
   auto truth = [&](int c, double phase, int o) {
-    double acc = 0;
-    for (int b = 0; b < B; ++b) {
-      const double d = phase - m.basis_centres(b);
-      acc += std::exp(-d * d / (2 * m.basis_width)) * (o == 0 ? rise[c][b] : 0.0);
-    }
-    return acc;
+    return basis_curve(m, phase, o == 0 ? rise[c] : flat);
   };
   for (const auto evidence :
        {bbip::fw::ClassEvidence::kPriorPredictive, bbip::fw::ClassEvidence::kLda}) {
@@ -165,12 +172,8 @@ bbip::host::TrainedModel two_level_model() {
 
 // The model's basis functions summed at a phase (about 1 in the middle of the hug).
 double sum_of_basis(const bbip::host::TrainedModel& m, double phase) {
-  double sum = 0;
-  for (int b = 0; b < m.basis; ++b) {
-    const double d = phase - m.basis_centres(b);
-    sum += std::exp(-d * d / (2 * m.basis_width));
-  }
-  return sum;
+  const std::vector<double> ones(static_cast<std::size_t>(m.basis), 1.0);
+  return basis_curve(m, phase, ones.data());
 }
 
 // Two classes whose o0 sits at level 0 (k0) and 1 (k1) all through the hug. A person a quarter
@@ -273,14 +276,7 @@ TEST(TinyModel, LookAheadExtrapolatesTheDemosLikeTheFrame) {
   m.class_priors.setConstant(0.5);
   m.evidence_noise = Eigen::Matrix2d::Identity() * 1e-4;
   const auto bytes = m.to_blob();
-  auto demo = [&](double phase, int o) {
-    double acc = 0;
-    for (int b = 0; b < B; ++b) {
-      const double d = phase - m.basis_centres(b);
-      acc += std::exp(-d * d / (2 * m.basis_width)) * (o == 0 ? curve[b] : ramp[b]);
-    }
-    return acc;
-  };
+  auto demo = [&](double phase, int o) { return basis_curve(m, phase, o == 0 ? curve : ramp); };
   // The lowest p(k1) from phase 0.4 to 0.8, where the motion slows down most (its speed halves),
   // while a person follows k1's demo at its mean speed.
   auto lowest = [&](float lookahead) {
