@@ -20,6 +20,14 @@ using bbip::fw::Vec3;
 using Q7 = Eigen::Matrix<double, 7, 1>;
 
 const fs::path kBaxter = fs::path(BBIP_SHARED_DIR) / "robots/baxter/baxter.urdf";
+
+// The original Baxter URDF is not part of this repository: it sits in the shared folder beside
+// it (../shared, as on the CI machine). A checkout elsewhere skips the comparisons against it,
+// and says so; they run, and can fail, wherever the file is.
+#define BBIP_NEED_ORIGINAL_BAXTER()                                                     \
+  do {                                                                                  \
+    if (!fs::exists(kBaxter)) GTEST_SKIP() << "no original Baxter URDF at " << kBaxter; \
+  } while (0)
 const std::vector<std::pair<std::string, std::string>> kArms = {{"base", "left_gripper"},
                                                                 {"base", "right_gripper"}};
 
@@ -107,6 +115,7 @@ TEST(Kinematics, DefaultRobotAtZeroByHand) {
 }
 
 TEST(Kinematics, MatchesKdlOnOriginalBaxterRandomJoints) {
+  BBIP_NEED_ORIGINAL_BAXTER();
   const auto model = urdf::parseURDFFile(kBaxter.string());
   ASSERT_TRUE(model);
   const auto ours = bbip::host::load_default_robot();
@@ -167,6 +176,7 @@ TEST(Kinematics, FloatFkAgreesWithDouble) {
 }
 
 TEST(Urdf, OriginalBaxterParsesWithTheSameArms) {
+  BBIP_NEED_ORIGINAL_BAXTER();
   const auto ours = bbip::host::load_default_robot();
   const auto original = bbip::host::load_robot(kBaxter, kArms);
   ASSERT_EQ(original.name, "baxter");
@@ -225,8 +235,11 @@ TEST(Urdf, ErrorsAreReported) {
   EXPECT_THROW(bbip::host::load_robot(dir / "missing.urdf", kArms), bbip::host::UrdfError);
   { std::ofstream(dir / "garbage.urdf") << "<robot name='x'><link name='a'/><oops"; }
   EXPECT_THROW(bbip::host::load_robot(dir / "garbage.urdf", kArms), bbip::host::UrdfError);
-  EXPECT_THROW(bbip::host::load_robot(kBaxter, {{"base", "no_such_link"}}), bbip::host::UrdfError);
-  EXPECT_THROW(bbip::host::load_robot(kBaxter, {{"left_gripper", "base"}}), bbip::host::UrdfError);
+  // Bad chains in a good file (the committed robot, so the file is always there).
+  const fs::path good = bbip::host::default_robot_urdf();
+  ASSERT_NO_THROW(bbip::host::load_robot(good, kArms));
+  EXPECT_THROW(bbip::host::load_robot(good, {{"base", "no_such_link"}}), bbip::host::UrdfError);
+  EXPECT_THROW(bbip::host::load_robot(good, {{"left_gripper", "base"}}), bbip::host::UrdfError);
   {
     std::ofstream(dir / "prismatic.urdf")
         << "<robot name='p'><link name='a'/><link name='b'/>"
