@@ -66,8 +66,10 @@ bbip::host::ColumnSpec default_columns() {
 }
 
 TEST(Synth, SameSeedSameBytes) {
-  const fs::path a = fs::temp_directory_path() / "bbip_synth_det_a";
-  const fs::path b = fs::temp_directory_path() / "bbip_synth_det_b";
+  // Per process: two test runs on one machine must not share (and delete) each other's files.
+  const std::string pid = std::to_string(::getpid());
+  const fs::path a = fs::temp_directory_path() / ("bbip_synth_det_a_" + pid);
+  const fs::path b = fs::temp_directory_path() / ("bbip_synth_det_b_" + pid);
   fs::remove_all(a);
   fs::remove_all(b);
   SynthOptions o;
