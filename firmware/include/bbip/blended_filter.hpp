@@ -819,10 +819,10 @@ class BlendedFilter {
   }
 
   // State and workspace (member-major).
-  Scalar X_[kE][kS];
-  Scalar H_[kE][kDo];
-  Scalar hmean_[kC][kDo];
-  Scalar Ls_[kC][kDo][kDo];
+  Scalar X_[kE][kS] = {};
+  Scalar H_[kE][kDo] = {};
+  Scalar hmean_[kC][kDo] = {};
+  Scalar Ls_[kC][kDo][kDo] = {};
   Scalar loglik_[kC] = {};  // class evidence of this frame (prior predictive)
   // Each class's prior predictive mean and covariance of the evidence frame (without N), for the
   // blends.
@@ -839,34 +839,34 @@ class BlendedFilter {
   int slope_frames_ = 0;           // 0: no look-ahead evidence
   int recent_count_ = 0;
   int recent_next_ = 0;
-  bool ahead_ = false;    // this frame's look-ahead evidence is on
-  Scalar G_[kEmax][kDo];  // update gains; scratch of the class evidence before that
-  Scalar P_[kDo][kS];
-  Scalar xmean_[kS];
-  Scalar dx_[kS];
-  Scalar wmean_[kDc * kB > 0 ? kDc* kB : 1];
+  bool ahead_ = false;         // this frame's look-ahead evidence is on
+  Scalar G_[kEmax][kDo] = {};  // update gains; scratch of the class evidence before that
+  Scalar P_[kDo][kS] = {};
+  Scalar xmean_[kS] = {};
+  Scalar dx_[kS] = {};
+  Scalar wmean_[kDc * kB > 0 ? kDc* kB : 1] = {};
   // Model constants (from the blob, in Scalar).
-  Scalar centre_[kB];
+  Scalar centre_[kB] = {};
   Scalar inv_two_width_ = Scalar(0);
-  Scalar R_[kDo][kDo];
-  Scalar Lr_[kDo][kDo];
-  Scalar N_[kDo][kDo];  // evidence noise
-  Scalar lda_mean_[kDo];
-  Scalar lda_w_[kDo][kK > 0 ? kK : 1];
-  Scalar lda_b_[kC][kK > 0 ? kK : 1];
-  Scalar lda_b0_[kC];
-  Scalar prior_[kC];
-  Scalar log_prior_[kC];
+  Scalar R_[kDo][kDo] = {};
+  Scalar Lr_[kDo][kDo] = {};
+  Scalar N_[kDo][kDo] = {};  // evidence noise
+  Scalar lda_mean_[kDo] = {};
+  Scalar lda_w_[kDo][kK > 0 ? kK : 1] = {};
+  Scalar lda_b_[kC][kK > 0 ? kK : 1] = {};
+  Scalar lda_b0_[kC] = {};
+  Scalar prior_[kC] = {};
+  Scalar log_prior_[kC] = {};
   bool prior_evidence_ = false;  // the class evidence is the prior predictive (C > 1)
   int blend_levels_ = 0;         // blend hypotheses per class pair (0: pure classes only)
   Scalar log_pair_prior_[kPairs > 0 ? kPairs : 1] = {};
   Scalar log_pure_prior_[kC] = {};
   bool smoothing_ = false;       // class probability low-pass on
   Scalar smooth_a_ = Scalar(1);  // its step
-  Scalar vmax_[kC];
-  Scalar prob_[kC];
+  Scalar vmax_[kC] = {};
+  Scalar prob_[kC] = {};
   Scalar q_sqrt_ = Scalar(0);
-  float verify_ws_[kDo * kDo];
+  float verify_ws_[kDo * kDo] = {};
   FilterConfig config_{};
   FilterCounters counters_{};
   blob::ModelView view_{};
