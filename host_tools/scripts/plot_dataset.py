@@ -1,12 +1,16 @@
 #!/usr/bin/python3
 """Figure and separability check for a bbip dataset (docs/dataset.md).
 
-Usage: plot_dataset.py --data DIR --out FIGURE.png [--separability]
+Usage: plot_dataset.py --data DIR --out FIGURE.png [--separability [--history]]
 
 The figure: per-class mean +- sd over normalised phase of both wrist heights, the head's
 lateral position and two joints per arm, and one switching demo. --separability also prints
 how well the class can be told from one observed frame at each phase: a linear discriminant
 (scikit-learn) trained on the frames of half the people and scored on the other half.
+--history adds what more than one frame can tell: the same split, every 6th frame, with a linear
+and a quadratic discriminant (QDA, reg_param 0.1) on standardised features: the frame; the frame
+and its slope (y_t - y_{t-5}, the filter's look-ahead span); and those with the frames 0.25 s and
+0.5 s earlier (y_{t-30}, y_{t-60}).
 Needs Debian's python3-numpy, python3-matplotlib (and python3-sklearn for --separability).
 """
 import argparse
@@ -39,29 +43,67 @@ def classes(root):
                   if os.path.isdir(os.path.join(root, d)) and d != "switching")
 
 
-def separability(root, observed):
-    from sklearn.discriminant_analysis import LinearDiscriminantAnalysis
+def held_out_split(root, observed, features, step=1):
+    """Per phase tenth: (train X, train y, test X, test y), odd-numbered people train, even test."""
     bins = np.linspace(0, 1, 11)
-    rows = {b: ([], [], [], []) for b in range(10)}  # train X, train y, test X, test y
+    rows = {b: ([], [], [], []) for b in range(10)}
     for ci, c in enumerate(classes(root)):
         for f in sorted(glob.glob(os.path.join(root, c, "*.csv"))):
             header, v = load(f)
             person = os.path.basename(f).split("_")[0]
             test = int(person.lstrip("ps")) % 2 == 0
-            idx = [header.index(o) for o in observed]
+            x = features(v[:, [header.index(o) for o in observed]])
             phase = np.linspace(0, 1, len(v))
             for b in range(10):
                 sel = (phase >= bins[b]) & (phase < bins[b + 1] if b < 9 else phase <= 1)
-                x = v[sel][:, idx]
-                rows[b][2 if test else 0].append(x)
-                rows[b][3 if test else 1].append(np.full(len(x), ci))
+                sel[np.arange(len(v)) % step != 0] = False
+                rows[b][2 if test else 0].append(x[sel])
+                rows[b][3 if test else 1].append(np.full(int(sel.sum()), ci))
+    return bins, [tuple(np.concatenate(r) for r in rows[b]) for b in range(10)]
+
+
+def lagged(y, k):
+    """y_{t-k} for every t (the first frame before the start)."""
+    return y[np.maximum(np.arange(len(y)) - k, 0)]
+
+
+def separability(root, observed):
+    from sklearn.discriminant_analysis import LinearDiscriminantAnalysis
+    bins, rows = held_out_split(root, observed, lambda y: y)
     print("phase bin   LDA accuracy on held-out people (one frame, chance = %.2f)"
           % (1.0 / len(classes(root))))
-    for b in range(10):
-        xtr, ytr = np.concatenate(rows[b][0]), np.concatenate(rows[b][1])
-        xte, yte = np.concatenate(rows[b][2]), np.concatenate(rows[b][3])
+    for b, (xtr, ytr, xte, yte) in enumerate(rows):
         acc = LinearDiscriminantAnalysis().fit(xtr, ytr).score(xte, yte)
         print("  %.1f-%.1f     %.3f" % (bins[b], bins[b + 1], acc))
+
+
+def history_separability(root, observed):
+    import warnings
+    from sklearn.discriminant_analysis import (LinearDiscriminantAnalysis,
+                                               QuadraticDiscriminantAnalysis)
+    # The slope and the lagged frames are collinear with the frame early in a hug (nothing moves
+    # yet); reg_param keeps QDA's covariances invertible, so sklearn's warning says nothing here.
+    warnings.filterwarnings("ignore", "Variables are collinear")
+    variants = [
+        ("frame", lambda y: y),
+        ("+slope", lambda y: np.hstack([y, y - lagged(y, 5)])),
+        ("+0.25,0.5s", lambda y: np.hstack([y, y - lagged(y, 5), lagged(y, 30), lagged(y, 60)])),
+    ]
+    acc = {}
+    for name, feat in variants:
+        bins, rows = held_out_split(root, observed, feat, step=6)
+        for b, (xtr, ytr, xte, yte) in enumerate(rows):
+            m, sd = xtr.mean(0), xtr.std(0) + 1e-9
+            for kind, clf in (("LDA", LinearDiscriminantAnalysis()),
+                              ("QDA", QuadraticDiscriminantAnalysis(reg_param=0.1))):
+                clf.fit((xtr - m) / sd, ytr)
+                acc[(name, kind, b)] = clf.score((xte - m) / sd, yte)
+    cols = [(n, k) for n, _ in variants for k in ("LDA", "QDA")]
+    print("phase bin   accuracy on held-out people, every 6th frame: " +
+          "  ".join("%s %s" % c for c in cols))
+    for b in range(10):
+        print("  %.1f-%.1f     " % (bins[b], bins[b + 1]) +
+              "  ".join("%.3f" % acc[(n, k, b)] for n, k in cols))
 
 
 def main():
@@ -69,6 +111,8 @@ def main():
     ap.add_argument("--data", required=True)
     ap.add_argument("--out", required=True)
     ap.add_argument("--separability", action="store_true")
+    ap.add_argument("--history", action="store_true",
+                    help="with --separability: also frames with their slope and history")
     args = ap.parse_args()
 
     cls = classes(args.data)
@@ -120,6 +164,8 @@ def main():
     if args.separability:
         observed = [h for h in header if h.startswith(("head_", "left_wrist", "right_wrist"))]
         separability(args.data, observed)
+        if args.history:
+            history_separability(args.data, observed)
 
 
 if __name__ == "__main__":
