@@ -42,10 +42,10 @@ if(BBIP_SYSTEM_PYTHON)
             --data ${_cli_out} --out ${CMAKE_CURRENT_BINARY_DIR}/dataset_small.png)
   set_tests_properties(plot.dataset_figure PROPERTIES DEPENDS cli.synth_small LABELS synth)
   # The separability check with history (docs/results.md, "Where the non-switching error goes"):
-  # all ten tenths printed for all six columns, and late in the hug (last tenth) one frame's LDA
-  # tells the class on held-out people.
+  # both tables (accuracy, probability of the true class) with all ten tenths and six columns,
+  # and late in the hug (last tenth) one frame's LDA tells the class on held-out people.
   add_test(NAME plot.separability_history
-    COMMAND sh -c "out=$(\"$0\" \"$1\" --data \"$2\" --out \"$3\" --separability --history) || exit 1; echo \"$out\"; echo \"$out\" | awk '/every 6th frame/ {h = 1; next} h && NF == 7 {n++; last = $2} END {exit !(n == 10 && last >= 0.9)}'"
+    COMMAND sh -c "out=$(\"$0\" \"$1\" --data \"$2\" --out \"$3\" --separability --history) || exit 1; echo \"$out\"; echo \"$out\" | awk '/every 6th frame/ {t++; next} t == 1 && NF == 7 {n++; last = $2} t == 2 && NF == 7 {m++} END {exit !(n == 10 && m == 10 && last >= 0.9)}'"
             ${BBIP_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/host_tools/scripts/plot_dataset.py
             ${_cli_out} ${CMAKE_CURRENT_BINARY_DIR}/dataset_small_sep.png)
   set_tests_properties(plot.separability_history PROPERTIES DEPENDS cli.synth_small LABELS synth)

@@ -10,7 +10,8 @@ how well the class can be told from one observed frame at each phase: a linear d
 --history adds what more than one frame can tell: the same split, every 6th frame, with a linear
 and a quadratic discriminant (QDA, reg_param 0.1) on standardised features: the frame; the frame
 and its slope (y_t - y_{t-5}, the filter's look-ahead span); and those with the frames 0.25 s and
-0.5 s earlier (y_{t-30}, y_{t-60}).
+0.5 s earlier (y_{t-30}, y_{t-60}); their accuracy and their mean probability of the true class
+(comparable with a filter's class probabilities, though these classifiers are told the tenth).
 Needs Debian's python3-numpy, python3-matplotlib (and python3-sklearn for --separability).
 """
 import argparse
@@ -89,7 +90,7 @@ def history_separability(root, observed):
         ("+slope", lambda y: np.hstack([y, y - lagged(y, 5)])),
         ("+0.25,0.5s", lambda y: np.hstack([y, y - lagged(y, 5), lagged(y, 30), lagged(y, 60)])),
     ]
-    acc = {}
+    acc, ptrue = {}, {}
     for name, feat in variants:
         bins, rows = held_out_split(root, observed, feat, step=6)
         for b, (xtr, ytr, xte, yte) in enumerate(rows):
@@ -98,12 +99,15 @@ def history_separability(root, observed):
                               ("QDA", QuadraticDiscriminantAnalysis(reg_param=0.1))):
                 clf.fit((xtr - m) / sd, ytr)
                 acc[(name, kind, b)] = clf.score((xte - m) / sd, yte)
+                proba = clf.predict_proba((xte - m) / sd)
+                ptrue[(name, kind, b)] = proba[np.arange(len(yte)), yte.astype(int)].mean()
     cols = [(n, k) for n, _ in variants for k in ("LDA", "QDA")]
-    print("phase bin   accuracy on held-out people, every 6th frame: " +
-          "  ".join("%s %s" % c for c in cols))
-    for b in range(10):
-        print("  %.1f-%.1f     " % (bins[b], bins[b + 1]) +
-              "  ".join("%.3f" % acc[(n, k, b)] for n, k in cols))
+    for title, table in (("accuracy", acc), ("mean probability of the true class", ptrue)):
+        print("phase bin   %s on held-out people, every 6th frame: " % title +
+              "  ".join("%s %s" % c for c in cols))
+        for b in range(10):
+            print("  %.1f-%.1f     " % (bins[b], bins[b + 1]) +
+                  "  ".join("%.3f" % table[(n, k, b)] for n, k in cols))
 
 
 def main():
