@@ -185,6 +185,13 @@ add_test(NAME eval.reduced_hug
           $<TARGET_FILE:bbip> ${_eval}/reduced_hug ${CMAKE_CURRENT_SOURCE_DIR}/eval/check_results.py)
 set_tests_properties(eval.other_dimensions eval.reduced_hug PROPERTIES LABELS eval TIMEOUT 900
   RUN_SERIAL TRUE)
+# Bad input to the evaluator: a --test-dir with a non-finite value fails with the located message
+# (exit code 1) before anything is trained; an unknown method is named.
+add_test(NAME eval.rejects_bad_input
+  COMMAND sh -c "out=$(\"$0\" eval --data \"$1\" --test-dir \"$2\" --out \"$3\" 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 1 ] || exit 1; echo \"$out\" | grep -q \"bad.csv:3:2: column 'head_x': non-finite value 'nan'\" || exit 1; if echo \"$out\" | grep -q trained; then exit 1; fi; out=$(\"$0\" eval --data \"$1\" --out \"$3\" --methods B-BIP,Foo 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 1 ] && echo \"$out\" | grep -q \"unknown method 'Foo'\""
+          $<TARGET_FILE:bbip> ${_cli_out} ${CMAKE_CURRENT_SOURCE_DIR}/data/broken_dataset
+          ${_eval}/bad_input)
+set_tests_properties(eval.rejects_bad_input PROPERTIES LABELS eval DEPENDS cli.synth_small)
 # Command speeds of the reduced run's traces: the script runs, and the demonstrated robot stays
 # within the URDF's velocity limits (the simulator's promise; 1e-3 for the traces' 6 decimals).
 add_test(NAME eval.command_speed

@@ -182,6 +182,9 @@ int run_eval(const EvalOptions& opt) {
   std::printf("bbip eval: reading %s\n", opt.data.string().c_str());
   const Dataset data = read_dataset(opt.data, cfg.columns, opt.test_dir.empty());
   if (data.classes.empty()) throw std::runtime_error(opt.data.string() + ": no class folders");
+  // The test set is read before anything is trained, so a bad --test-dir fails at once.
+  Dataset test_data;
+  if (!opt.test_dir.empty()) test_data = read_dataset(opt.test_dir, cfg.columns, true);
 
   // 1) Train B-BIP and BIP (the same split: validation demos are never trained on).
   TrainReport rep, rep_bip;
@@ -214,9 +217,7 @@ int run_eval(const EvalOptions& opt) {
         tests.push_back({by_name.at(n), "non_switching", n});
     }
   }
-  Dataset test_data;
   if (!opt.test_dir.empty()) {
-    test_data = read_dataset(opt.test_dir, cfg.columns, true);
     for (const auto& d : test_data.demos)
       tests.push_back({&d, "non_switching", d.path.lexically_relative(test_data.root).string()});
   }
