@@ -85,21 +85,24 @@ def history_separability(root, observed):
     # The slope and the lagged frames are collinear with the frame early in a hug (nothing moves
     # yet); reg_param keeps QDA's covariances invertible, so sklearn's warning says nothing here.
     warnings.filterwarnings("ignore", "Variables are collinear")
+    def with_slope(y):
+        return np.hstack([y, y - lagged(y, 5)])
+
     variants = [
         ("frame", lambda y: y),
-        ("+slope", lambda y: np.hstack([y, y - lagged(y, 5)])),
-        ("+0.25,0.5s", lambda y: np.hstack([y, y - lagged(y, 5), lagged(y, 30), lagged(y, 60)])),
+        ("+slope", with_slope),
+        ("+0.25,0.5s", lambda y: np.hstack([with_slope(y), lagged(y, 30), lagged(y, 60)])),
     ]
     acc, ptrue = {}, {}
     for name, feat in variants:
         bins, rows = held_out_split(root, observed, feat, step=6)
         for b, (xtr, ytr, xte, yte) in enumerate(rows):
             m, sd = xtr.mean(0), xtr.std(0) + 1e-9
+            ztr, zte = (xtr - m) / sd, (xte - m) / sd
             for kind, clf in (("LDA", LinearDiscriminantAnalysis()),
                               ("QDA", QuadraticDiscriminantAnalysis(reg_param=0.1))):
-                clf.fit((xtr - m) / sd, ytr)
-                acc[(name, kind, b)] = clf.score((xte - m) / sd, yte)
-                proba = clf.predict_proba((xte - m) / sd)
+                proba = clf.fit(ztr, ytr).predict_proba(zte)
+                acc[(name, kind, b)] = clf.score(zte, yte)
                 ptrue[(name, kind, b)] = proba[np.arange(len(yte)), yte.astype(int)].mean()
     cols = [(n, k) for n, _ in variants for k in ("LDA", "QDA")]
     for title, table in (("accuracy", acc), ("mean probability of the true class", ptrue)):
