@@ -1,7 +1,6 @@
 // The evaluator's parts: the ProMP baseline, the replay file round trip, and the firmware build
 // path for models whose dimensions are not compiled in.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 
@@ -9,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "../tools/scratch_dir.hpp"
 #include "../tools/toy_dataset.hpp"
 #include "bbip/host/config.hpp"
 #include "bbip/host/dataset.hpp"
@@ -22,11 +22,8 @@ namespace {
 namespace fs = std::filesystem;
 using namespace bbip::host;
 
-fs::path scratch(const std::string& name) {
-  fs::path p = fs::temp_directory_path() / ("bbip_eval_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
+bbip::test::ScratchDir scratch(const std::string& name) {
+  return bbip::test::ScratchDir("eval_" + name);
 }
 
 struct Toy {
@@ -53,7 +50,8 @@ double mse(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
 
 // Predictions are causal: the prediction at frame k is the same when the demo ends at k.
 TEST(Promp, PredictionsUseOnlyPastFrames) {
-  const Toy t = toy(scratch("causal"), 2);
+  const auto dir = scratch("causal");
+  const Toy t = toy(dir, 2);
   const PrompModel promp(t.demos, t.settings);
   const Demo& d = *t.demos[3];
   const Eigen::MatrixXd full = promp.predict(d);
@@ -70,7 +68,8 @@ TEST(Promp, PredictionsUseOnlyPastFrames) {
 // On one smooth class, a held-out demo's response is predicted closely, and near the noise level
 // over its last quarter.
 TEST(Promp, PredictsAHeldOutDemoOfOneSmoothClass) {
-  const Toy t = toy(scratch("cond"), 1);
+  const auto dir = scratch("cond");
+  const Toy t = toy(dir, 1);
   std::vector<const Demo*> train(t.demos.begin(), t.demos.end() - 2);
   const PrompModel promp(train, t.settings);
   const Demo& d = *t.demos.back();
@@ -83,7 +82,8 @@ TEST(Promp, PredictsAHeldOutDemoOfOneSmoothClass) {
 }
 
 TEST(Promp, RejectsBadInput) {
-  const Toy t = toy(scratch("bad"), 1);
+  const auto dir = scratch("bad");
+  const Toy t = toy(dir, 1);
   EXPECT_THROW(PrompModel({t.demos[0]}, t.settings), std::runtime_error);
   PrompSettings s = t.settings;
   s.measurement_noise = Eigen::VectorXd::Ones(3);
@@ -96,7 +96,7 @@ TEST(Promp, RejectsBadInput) {
 
 // A replay file read back gives the same numbers as the replay that wrote it.
 TEST(ReplayCsv, RoundTrip) {
-  const fs::path dir = scratch("roundtrip");
+  const auto dir = scratch("roundtrip");
   const auto blob = read_file_bytes(BBIP_SOURCE_DIR "/codegen/models/hug_default.blob");
   const auto engine = make_replay_engine(blob, bbip::fw::FilterConfig{});
   const CsvTable demo =
@@ -142,7 +142,7 @@ TEST(ReplayEngine, FeedsEveryFrameOfADemoWithRoundedTimestamps) {
 TEST(ReplayEngine, KnowsWhichDimensionsAreCompiledIn) {
   EXPECT_TRUE(
       has_replay_engine(read_file_bytes(BBIP_SOURCE_DIR "/codegen/models/hug_default.blob")));
-  const fs::path dir = scratch("dims");
+  const auto dir = scratch("dims");
   const Toy t = toy(dir, 2);
   Config cfg;
   cfg.columns = {{"o0", "o1"}, {"c0", "c1", "c2"}};

@@ -1,7 +1,6 @@
 // Forward kinematics: hand-computed poses, an independent FK (KDL) on the original Baxter URDF,
 // the project's own URDF against the original, and URDF parsing errors.
 #include <gtest/gtest.h>
-#include <unistd.h>
 #include <urdf_model/model.h>
 #include <urdf_parser/urdf_parser.h>
 #include <kdl/chain.hpp>
@@ -11,6 +10,7 @@
 #include <fstream>
 #include <random>
 
+#include "../tools/scratch_dir.hpp"
 #include "bbip/host/urdf_model.hpp"
 #include "bbip/kinematics.hpp"
 
@@ -231,8 +231,7 @@ TEST(Urdf, CylinderBecomesEnclosingCapsule) {
 }
 
 TEST(Urdf, ErrorsAreReported) {
-  const fs::path dir = fs::temp_directory_path() / ("bbip_urdf_test_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const bbip::test::ScratchDir dir("urdf_test");
   EXPECT_THROW(bbip::host::load_robot(dir / "missing.urdf", kArms), bbip::host::UrdfError);
   { std::ofstream(dir / "garbage.urdf") << "<robot name='x'><link name='a'/><oops"; }
   EXPECT_THROW(bbip::host::load_robot(dir / "garbage.urdf", kArms), bbip::host::UrdfError);

@@ -1,13 +1,13 @@
 // The hug simulator: determinism, shapes, joint limits, arm clearance, class structure.
 #include <gtest/gtest.h>
 
-#include <unistd.h>
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
 
+#include "../tools/scratch_dir.hpp"
 #include "bbip/host/dataset.hpp"
 #include "bbip/host/geometry.hpp"
 #include "bbip/host/synth.hpp"
@@ -41,22 +41,23 @@ const bbip::host::RobotDescription& robot() {
 
 // A small dataset shared by the tests of this file (generated once).
 const fs::path& small_dataset() {
-  static const fs::path dir = [] {
-    // One folder per process: ctest runs each test of this file as its own process, in parallel.
-    fs::path d =
-        fs::temp_directory_path() / ("bbip_synth_test_small_" + std::to_string(::getpid()));
-    fs::remove_all(d);
+  // One folder per process (ctest runs each test of this file as its own process, in parallel),
+  // removed at exit.
+  static const bbip::test::ScratchDir dir("synth_test_small",
+                                          bbip::test::ScratchDir::OnFailure::kRemove);
+  static const bool written = [] {
     SynthOptions o;
-    o.out = d;
+    o.out = dir.path();
     o.seed = 11;
     o.participants = 4;
     o.demos_per_class = 4;
     o.switching_demos = 6;
     o.switching_participants = 3;
     bbip::host::synthesize(o, robot());
-    return d;
+    return true;
   }();
-  return dir;
+  (void)written;
+  return dir.path();
 }
 
 bbip::host::ColumnSpec default_columns() {
@@ -67,11 +68,9 @@ bbip::host::ColumnSpec default_columns() {
 
 TEST(Synth, SameSeedSameBytes) {
   // Per process: two test runs on one machine must not share (and delete) each other's files.
-  const std::string pid = std::to_string(::getpid());
-  const fs::path a = fs::temp_directory_path() / ("bbip_synth_det_a_" + pid);
-  const fs::path b = fs::temp_directory_path() / ("bbip_synth_det_b_" + pid);
-  fs::remove_all(a);
-  fs::remove_all(b);
+  const bbip::test::ScratchDir sa("synth_det_a"), sb("synth_det_b");
+  const fs::path& a = sa.path();
+  const fs::path& b = sb.path();
   SynthOptions o;
   o.participants = 2;
   o.demos_per_class = 2;
@@ -90,8 +89,6 @@ TEST(Synth, SameSeedSameBytes) {
   fs::remove_all(b);
   bbip::host::synthesize(o, robot());
   EXPECT_NE(tree(b).at("middle/p01_d01.csv"), ta.at("middle/p01_d01.csv"));
-  fs::remove_all(a);
-  fs::remove_all(b);
 }
 
 TEST(Synth, DemoDoesNotDependOnDatasetSize) {

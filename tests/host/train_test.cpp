@@ -1,6 +1,5 @@
 // The trainer: basis fit, LDA (against scikit-learn), outliers, split, ensembles, end to end.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -8,6 +7,7 @@
 #include <random>
 #include <set>
 
+#include "../tools/scratch_dir.hpp"
 #include "../tools/toy_dataset.hpp"
 #include "bbip/host/config.hpp"
 #include "bbip/host/dataset.hpp"
@@ -21,12 +21,10 @@ namespace {
 namespace fs = std::filesystem;
 using namespace bbip::host;
 
-fs::path scratch(const std::string& name) {
-  const fs::path p =
-      fs::temp_directory_path() / ("bbip_train_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
+bbip::test::ScratchDir scratch(
+    const std::string& name,
+    bbip::test::ScratchDir::OnFailure on_failure = bbip::test::ScratchDir::OnFailure::kKeep) {
+  return bbip::test::ScratchDir("train_" + name, on_failure);
 }
 
 using bbip::test::write_toy_dataset;
@@ -34,10 +32,10 @@ using bbip::test::write_toy_dataset;
 Config toy_config(const fs::path& dir, int Do, int Dc, const std::string& extra = "") {
   std::string y = "dataset:\n  observed: [";
   for (int i = 0; i < Do; ++i)
-    y += (i ? ", o" : "o") + std::to_string(i);
+    y += (i != 0 ? ", o" : "o") + std::to_string(i);
   y += "]\n  controlled: [";
   for (int i = 0; i < Dc; ++i)
-    y += (i ? ", c" : "c") + std::to_string(i);
+    y += (i != 0 ? ", c" : "c") + std::to_string(i);
   y += "]\n" + extra;
   std::ofstream(dir / "toy.yaml") << y;
   return load_config(dir / "toy.yaml");
@@ -88,7 +86,7 @@ TEST(Train, LdaMatchesScikitLearn) {
   priors << 0.5, 0.3, 0.2;
   const LdaModel lda = fit_lda(X, labels, priors);
   ASSERT_EQ(lda.projection.cols(), 2);
-  const fs::path dir = scratch("lda");
+  const auto dir = scratch("lda");
   {
     std::ofstream f(dir / "frames.csv");
     f.precision(17);
@@ -112,19 +110,18 @@ TEST(Train, LdaMatchesScikitLearn) {
       const Eigen::VectorXd p = lda.posterior(y);
       const Eigen::VectorXd z = lda.project(y);
       for (int d = 0; d < D; ++d)
-        q << (d ? "," : "") << y(d);
+        q << (d != 0 ? "," : "") << y(d);
       q << "\n";
       for (int c = 0; c < C; ++c)
-        o << (c ? "," : "") << p(c);
+        o << (c != 0 ? "," : "") << p(c);
       for (Eigen::Index j = 0; j < z.size(); ++j)
         o << "," << z(j);
       o << "\n";
     }
   }
   const std::string cmd = "/usr/bin/python3 " + std::string(BBIP_SOURCE_DIR) +
-                          "/tests/python/check_lda.py " + dir.string();
+                          "/tests/python/check_lda.py " + dir.path().string();
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
-  fs::remove_all(dir);
 }
 
 TEST(Train, OutlierThresholdIsTheStudentTPredictionInterval) {
@@ -138,7 +135,7 @@ TEST(Train, OutlierThresholdIsTheStudentTPredictionInterval) {
 }
 
 TEST(Train, LeaveOneOutOutliersFindAGlitchInASmallClass) {
-  const fs::path dir = scratch("outl");
+  const auto dir = scratch("outl");
   write_toy_dataset(dir / "ds", 1, 8, 2, 1, 3);
   const Config cfg = toy_config(dir, 2, 1);
   Dataset ds = read_dataset(dir / "ds", cfg.columns);
@@ -148,7 +145,6 @@ TEST(Train, LeaveOneOutOutliersFindAGlitchInASmallClass) {
   demos = ds.demos_of("k0");
   EXPECT_EQ(find_outliers(demos, 4.0), std::vector<std::size_t>{5});
   EXPECT_TRUE(find_outliers(demos, 0.0).empty());  // disabled
-  fs::remove_all(dir);
 }
 
 struct Trained {
@@ -160,7 +156,7 @@ struct Trained {
 
 const Trained& synth_trained() {
   static const Trained t = [] {
-    const fs::path dir = scratch("synth");
+    static const auto dir = scratch("synth", bbip::test::ScratchDir::OnFailure::kRemove);
     SynthOptions o;
     o.out = dir / "ds";
     // 15 people as in the default dataset (the between-person spread decides what a 4-sigma
@@ -305,7 +301,7 @@ TEST(Train, CapacitySubsamplesDeterministically) {
 
 TEST(Train, OtherDimensionsEndToEnd) {
   // 2 classes, 2 observed and 3 controlled DoFs, 5 basis functions: nothing assumes the hug.
-  const fs::path dir = scratch("toy");
+  const auto dir = scratch("toy");
   write_toy_dataset(dir / "ds", 2, 10, 2, 3, 8);
   const Config cfg = toy_config(dir, 2, 3, "basis: {count: 5, width: 0.03}\n");
   const Dataset ds = read_dataset(dir / "ds", cfg.columns);
@@ -326,11 +322,10 @@ TEST(Train, OtherDimensionsEndToEnd) {
   ASSERT_EQ(back.size(), 2u);
   EXPECT_EQ(back.at("k1").validation, rep.split.at("k1").validation);
   EXPECT_EQ(back.at("k0").train, rep.split.at("k0").train);
-  fs::remove_all(dir);
 }
 
 TEST(Train, ConfigSettingsAreValidated) {
-  const fs::path dir = scratch("cfg");
+  const auto dir = scratch("cfg");
   EXPECT_THROW(toy_config(dir, 1, 1, "basis: {count: 0}\n"), ConfigError);
   EXPECT_THROW(toy_config(dir, 1, 1, "basis: {count: 2.5}\n"), ConfigError);
   EXPECT_THROW(toy_config(dir, 1, 1, "basis: {widht: 0.1}\n"), ConfigError);
@@ -339,7 +334,6 @@ TEST(Train, ConfigSettingsAreValidated) {
       toy_config(dir, 1, 1, "filter: {process_noise: 1.0e-8}\ntraining: {split_seed: 7}\n");
   EXPECT_DOUBLE_EQ(ok.train.process_noise, 1e-8);
   EXPECT_EQ(ok.train.split_seed, 7u);
-  fs::remove_all(dir);
 }
 
 }  // namespace
