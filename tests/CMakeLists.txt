@@ -192,11 +192,13 @@ add_test(NAME eval.rejects_bad_input
           $<TARGET_FILE:bbip> ${_cli_out} ${CMAKE_CURRENT_SOURCE_DIR}/data/broken_dataset
           ${_eval}/bad_input)
 set_tests_properties(eval.rejects_bad_input PROPERTIES LABELS eval DEPENDS cli.synth_small)
-# Command speeds of the reduced run's traces: the script runs, and the demonstrated robot stays
-# within the URDF's velocity limits (the simulator's promise; 1e-3 for the traces' 6 decimals).
+# Command speeds of the reduced run's traces (switching and non-switching): the script runs, and
+# the demonstrated robot stays within the URDF's velocity limits (the simulator's promise; 1e-3
+# for the traces' 6 decimals).
 add_test(NAME eval.command_speed
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/host_tools/scripts/command_speed.py
-          ${_eval}/reduced_hug/out/traces --max-peak truth=1.001)
+          ${_eval}/reduced_hug/out/traces ${_eval}/reduced_hug/out/traces/non_switching
+          --max-peak truth=1.001)
 set_tests_properties(eval.command_speed PROPERTIES LABELS eval DEPENDS eval.reduced_hug)
 # The information floor of the reduced run's switching demos (their unswitched twins): it grows
 # with the marker deviation that counts as seen, and every method's MSE lies above it; the

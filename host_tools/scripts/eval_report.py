@@ -14,9 +14,10 @@ method, the summed Pearson correlation between each of the person's hand heights
 robot end-effector height, as a function of the lag applied to the robot, averaged over the
 switching demos).
 
-Command speed (with --urdf): over the switching traces, each method's largest commanded joint
-speed as a multiple of the URDF's velocity limit, and the share of ticks over a limit
-(command_speed.py beside this script; the safety gate has to limit what the methods command).
+Command speed (with --urdf): over the switching traces (`command_speed`) and over the
+non-switching ones (`command_speed_non_switching`), each method's largest commanded joint speed as
+a multiple of the URDF's velocity limit, and the share of ticks over a limit (command_speed.py
+beside this script; the safety gate has to limit what the methods command).
 """
 import argparse
 import csv
@@ -120,9 +121,10 @@ def main():
     if lag:
         results["lag"] = lag
     traces = os.path.join(a.eval, "traces")
-    if a.urdf and glob.glob(os.path.join(traces, "*.csv")):
-        results["command_speed"] = command_speed.speeds_of_dirs(
-            [traces], command_speed.urdf_limits(a.urdf))
+    for key, d in (("command_speed", traces),
+                   ("command_speed_non_switching", os.path.join(traces, "non_switching"))):
+        if a.urdf and glob.glob(os.path.join(d, "*.csv")):
+            results[key] = command_speed.speeds_of_dirs([d], command_speed.urdf_limits(a.urdf))
     with open(os.path.join(a.eval, "results.json"), "w") as f:
         json.dump(results, f, indent=2)
     write_markdown(a.eval, results, methods, names)
@@ -179,13 +181,16 @@ def write_markdown(out, results, methods, names):
         for m, e in results["lag"].items():
             lines.append(f"| {m} | {e['lag_s']:.3f} | {e['correlation']:.3f} |")
         lines.append("")
-    if "command_speed" in results:
-        lines.append("Commanded joint speed over the switching demos: per trajectory, the "
-                     "largest |dq/dt| as a multiple of the URDF velocity limit (median and "
-                     "maximum over demos), and the share of ticks with a joint over its limit.")
-        lines.append("")
-        lines.append(command_speed.markdown(results["command_speed"]))
-        lines.append("")
+    for key, demos in (("command_speed", "switching"),
+                       ("command_speed_non_switching", "non-switching")):
+        if key in results:
+            lines.append(f"Commanded joint speed over the {demos} demos: per trajectory, the "
+                         "largest |dq/dt| as a multiple of the URDF velocity limit (median and "
+                         "maximum over demos), and the share of ticks with a joint over its "
+                         "limit.")
+            lines.append("")
+            lines.append(command_speed.markdown(results[key]))
+            lines.append("")
     with open(os.path.join(out, "results.md"), "w") as f:
         f.write("\n".join(lines))
 

@@ -364,12 +364,14 @@ int run_eval(const EvalOptions& opt) {
       chain_cols.push_back(cols);
     }
   }
+  // One trace per test demo: the switching demos' in traces/, the non-switching ones' in
+  // traces/non_switching/ (the report's command speeds read both; the figures only the first).
   const fs::path traces = opt.out / "traces";
-  fs::create_directories(traces);
+  fs::create_directories(traces / "non_switching");
   for (std::size_t i = 0; i < tests.size(); ++i) {
-    if (tests[i].set == "non_switching") continue;
     const Demo& d = *tests[i].demo;
-    std::ofstream f(traces / safe_name(tests[i].name));
+    std::ofstream f((tests[i].set == "non_switching" ? traces / "non_switching" : traces) /
+                    safe_name(tests[i].name));
     f << "t";
     for (const auto& n : cfg.columns.observed)
       f << "," << n;

@@ -49,19 +49,21 @@ def main():
         if not b < p:
             errors.append(f"{s}: B-BIP {b} is not below BIP {p}")
     if a.command_speed:
-        cs = r.get("command_speed", {})
-        for m in ["truth"] + a.methods.split(","):
-            e = cs.get(m)
-            if e is None:
-                errors.append(f"command_speed: {m} missing")
-            elif not (e["files"] > 0 and math.isfinite(e["peak_over_limit_max"])):
-                errors.append(f"command_speed: {m}: {e}")
-        # 1e-3: the traces carry 6 decimals of radians.
-        if "truth" in cs and cs["truth"]["peak_over_limit_max"] > 1.001:
-            errors.append(f"command_speed: the demonstrated robot reaches "
-                          f"{cs['truth']['peak_over_limit_max']:.4f} x a URDF limit")
-        if "Commanded joint speed" not in md:
-            errors.append("results.md has no command speed table")
+        for key, demos in (("command_speed", "switching"),
+                           ("command_speed_non_switching", "non-switching")):
+            cs = r.get(key, {})
+            for m in ["truth"] + a.methods.split(","):
+                e = cs.get(m)
+                if e is None:
+                    errors.append(f"{key}: {m} missing")
+                elif not (e["files"] > 0 and math.isfinite(e["peak_over_limit_max"])):
+                    errors.append(f"{key}: {m}: {e}")
+            # 1e-3: the traces carry 6 decimals of radians.
+            if "truth" in cs and cs["truth"]["peak_over_limit_max"] > 1.001:
+                errors.append(f"{key}: the demonstrated robot reaches "
+                              f"{cs['truth']['peak_over_limit_max']:.4f} x a URDF limit")
+            if f"Commanded joint speed over the {demos} demos" not in md:
+                errors.append(f"results.md has no command speed table for the {demos} demos")
     if errors:
         print("\n".join(errors))
         sys.exit(1)
