@@ -1,10 +1,10 @@
 // The dataset reader: every error case is located (file, line, column), plus the happy paths.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 
+#include "../tools/scratch_dir.hpp"
 #include "bbip/host/config.hpp"
 #include "bbip/host/dataset.hpp"
 
@@ -15,18 +15,8 @@ using bbip::host::DataError;
 
 class DatasetTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("bbip_dataset_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
-            std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   fs::path write(const std::string& rel, const std::string& text) {
-    const fs::path p = dir_ / rel;
+    fs::path p = dir_ / rel;
     fs::create_directories(p.parent_path());
     std::ofstream(p, std::ios::binary) << text;
     return p;
@@ -49,7 +39,9 @@ class DatasetTest : public ::testing::Test {
     }
   }
 
-  fs::path dir_;
+  // Per test; removed when the test ends, kept when it failed.
+  const bbip::test::ScratchDir dir_{
+      std::string("dataset_") + ::testing::UnitTest::GetInstance()->current_test_info()->name()};
 };
 
 TEST_F(DatasetTest, ReadsAValidFile) {

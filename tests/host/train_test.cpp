@@ -156,6 +156,7 @@ struct Trained {
 
 const Trained& synth_trained() {
   static const Trained t = [] {
+    // Static: Train.InjectedGlitchesAreDropped reads its synth_truth.csv later.
     static const auto dir = scratch("synth", bbip::test::ScratchDir::OnFailure::kRemove);
     SynthOptions o;
     o.out = dir / "ds";
