@@ -41,7 +41,7 @@ if(BBIP_SYSTEM_PYTHON)
     COMMAND ${BBIP_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/host_tools/scripts/plot_dataset.py
             --data ${_cli_out} --out ${CMAKE_CURRENT_BINARY_DIR}/dataset_small.png)
   set_tests_properties(plot.dataset_figure PROPERTIES DEPENDS cli.synth_small LABELS synth)
-  # The separability check with history (docs/results.md, "Where the non-switching error goes"):
+  # The separability check with history (docs/tuning.md, "Where the non-switching error goes"):
   # both tables (accuracy, probability of the true class) with all ten tenths and six columns,
   # and late in the hug (last tenth) one frame's LDA tells the class on held-out people.
   add_test(NAME plot.separability_history

@@ -27,7 +27,7 @@ filter:
   # R = scale * mean squared basis-fit residual per observed DoF. The raw residual (a few mm) is
   # correlated over many frames, so taking it as independent per-frame noise makes the filter
   # trust one frame far too much and collapse its phase. 300 was chosen on the non-switching
-  # validation split, for B-BIP and BIP alike (scan over 30, 100, 300, 1000; docs/results.md),
+  # validation split, for B-BIP and BIP alike (scan over 30, 100, 300, 1000; docs/tuning.md),
   # never on the switching test demos.
   measurement_noise_scale: 300.0
 
