@@ -5,7 +5,11 @@
 Metric (paper, Table II): per demo, the MSE of all controlled DoFs over all frames; per method and
 test set, the mean over demos +- its standard error. Significance: Tukey's range test (HSD) over
 the methods on each test set, and Welch's t-test of every other method against B-BIP with a
-Bonferroni correction.
+Bonferroni correction. Every method is scored on the same demos, so the report also gives the
+paired comparison with B-BIP: the mean over demos of (method - B-BIP) with its 95 % confidence
+interval (Student t on the per-demo differences), the paired t-test and the Wilcoxon signed-rank
+test (both Bonferroni-corrected), and the share of demos on which B-BIP's MSE is the lower. The
+interval says how large a difference the test set can resolve.
 
 Figures: fig6_switching.png (paper Fig. 6 analogue, one switching demo: observed hand heights and
 B-BIP's robot end-effector heights, the class probabilities as stacked areas, the observed
@@ -72,6 +76,25 @@ def summary(values):
     return {"mse": float(v.mean()), "se": se, "n": int(len(v))}
 
 
+def paired_vs(b, x, corrections):
+    """The paired comparison of x with b (per-demo MSEs of the same demos, in the same order):
+    mean and 95 % interval of x - b, relative to b's mean too, the paired t-test and Wilcoxon
+    signed-rank p-values times `corrections` (capped at 1), and the share of demos with b < x."""
+    d = np.asarray(x) - np.asarray(b)
+    n = len(d)
+    mean = float(d.mean())
+    half = float(stats.t.ppf(0.975, n - 1) * d.std(ddof=1) / math.sqrt(n))
+    ref = float(np.mean(b))
+    # A Wilcoxon test needs a non-zero difference; identical predictions give p = 1.
+    wil = float(stats.wilcoxon(x, b).pvalue) if np.any(d != 0) else 1.0
+    tt = float(stats.ttest_rel(x, b).pvalue) if np.any(d != 0) else 1.0
+    return {"diff": mean, "ci95": [mean - half, mean + half],
+            "relative_ci95": [(mean - half) / ref, (mean + half) / ref],
+            "t_bonferroni": min(1.0, tt * corrections),
+            "wilcoxon_bonferroni": min(1.0, wil * corrections),
+            "b_bip_lower_share": float(np.mean(d > 0))}
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--eval", required=True)
@@ -113,6 +136,9 @@ def main():
                 entry["welch_bonferroni_vs_B-BIP"] = {
                     m: float(min(1.0, stats.ttest_ind(b, samples[i], equal_var=False).pvalue
                                  * (len(ms) - 1)))
+                    for i, m in enumerate(ms) if m != "B-BIP"}
+                entry["paired_vs_B-BIP"] = {
+                    m: paired_vs(b, samples[i], len(ms) - 1)
                     for i, m in enumerate(ms) if m != "B-BIP"}
         sig[s] = entry
     results["significance"] = sig
@@ -159,6 +185,22 @@ def write_markdown(out, results, methods, names):
         if "welch_bonferroni_vs_B-BIP" in entry:
             lines.append(f"Welch t-test vs B-BIP (Bonferroni), {s}: " + ", ".join(
                 f"{k} {v:.2g}" for k, v in entry["welch_bonferroni_vs_B-BIP"].items()))
+            lines.append("")
+        if "paired_vs_B-BIP" in entry:
+            lines.append(f"Paired with B-BIP over the same demos, {s}: method − B-BIP, mean and "
+                         "95 % interval (relative to B-BIP's mean); paired t and Wilcoxon "
+                         "p-values (Bonferroni); share of demos where B-BIP is lower:")
+            lines.append("")
+            lines.append("| method | method − B-BIP (rad²) | 95 % interval | relative | "
+                         "paired t | Wilcoxon | B-BIP lower on |")
+            lines.append("|---" * 7 + "|")
+            for m, e in entry["paired_vs_B-BIP"].items():
+                lo, hi = e["ci95"]
+                rlo, rhi = e["relative_ci95"]
+                lines.append(f"| {m} | {e['diff']:+.6f} | {lo:+.6f} … {hi:+.6f} | "
+                             f"{100 * rlo:+.1f} % … {100 * rhi:+.1f} % | "
+                             f"{e['t_bonferroni']:.2g} | {e['wilcoxon_bonferroni']:.2g} | "
+                             f"{100 * e['b_bip_lower_share']:.0f} % |")
             lines.append("")
     lines.append("MSE by tenth of each demo's duration (mean over demos):")
     lines.append("")

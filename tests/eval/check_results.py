@@ -1,7 +1,10 @@
 #!/usr/bin/python3
 """Checks a `bbip eval` output directory: results.json has the schema of issue 5
 ({"methods": {name: {test set: {"mse", "se", "n"}}}}) with finite numbers for every requested
-method and set, results.md holds the table, and the requested figures are PNG files."""
+method and set, results.md holds the table, and the requested figures are PNG files. When B-BIP
+and another method are scored on a headline set, the paired comparison with B-BIP is there and
+agrees with the table: every method is scored on the same demos, so the mean of the per-demo
+differences is the difference of the means, and it lies inside its interval."""
 import argparse
 import json
 import math
@@ -35,6 +38,24 @@ def main():
                 errors.append(f"{m}/{s}: keys {sorted(e)}")
             elif not (e["n"] > 0 and math.isfinite(e["mse"]) and e["mse"] >= 0):
                 errors.append(f"{m}/{s}: {e}")
+    methods = a.methods.split(",")
+    for s in ("non_switching", "switching"):
+        if "B-BIP" not in methods or s not in a.sets.split(","):
+            continue
+        paired = r.get("significance", {}).get(s, {}).get("paired_vs_B-BIP", {})
+        for m in methods:
+            if m == "B-BIP" or m not in r.get("methods", {}):
+                continue
+            e = paired.get(m)
+            if e is None:
+                errors.append(f"significance/{s}: no paired comparison of {m} with B-BIP")
+                continue
+            want = r["methods"][m][s]["mse"] - r["methods"]["B-BIP"][s]["mse"]
+            lo, hi = e["ci95"]
+            if not (abs(e["diff"] - want) <= 1e-9 * max(1.0, abs(want)) and lo <= e["diff"] <= hi
+                    and 0.0 <= e["b_bip_lower_share"] <= 1.0
+                    and 0.0 <= e["t_bonferroni"] <= 1.0 and 0.0 <= e["wilcoxon_bonferroni"] <= 1.0):
+                errors.append(f"significance/{s}: paired {m}: {e} (difference of means {want})")
     md = open(os.path.join(a.out, "results.md")).read()
     for m in a.methods.split(","):
         if f"| {m} |" not in md:
@@ -64,6 +85,8 @@ def main():
                               f"{cs['truth']['peak_over_limit_max']:.4f} x a URDF limit")
             if f"Commanded joint speed over the {demos} demos" not in md:
                 errors.append(f"results.md has no command speed table for the {demos} demos")
+    if len(methods) > 1 and "B-BIP" in methods and "Paired with B-BIP" not in md:
+        errors.append("results.md has no paired comparison with B-BIP")
     if errors:
         print("\n".join(errors))
         sys.exit(1)
