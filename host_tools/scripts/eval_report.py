@@ -85,9 +85,10 @@ def paired_vs(b, x, corrections):
     mean = float(d.mean())
     half = float(stats.t.ppf(0.975, n - 1) * d.std(ddof=1) / math.sqrt(n))
     ref = float(np.mean(b))
-    # A Wilcoxon test needs a non-zero difference; identical predictions give p = 1.
-    wil = float(stats.wilcoxon(x, b).pvalue) if np.any(d != 0) else 1.0
-    tt = float(stats.ttest_rel(x, b).pvalue) if np.any(d != 0) else 1.0
+    # Both tests need a non-zero difference; identical predictions give p = 1.
+    differs = bool(np.any(d != 0))
+    wil = float(stats.wilcoxon(x, b).pvalue) if differs else 1.0
+    tt = float(stats.ttest_rel(x, b).pvalue) if differs else 1.0
     return {"diff": mean, "ci95": [mean - half, mean + half],
             "relative_ci95": [(mean - half) / ref, (mean + half) / ref],
             "t_bonferroni": min(1.0, tt * corrections),

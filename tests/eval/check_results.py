@@ -24,8 +24,9 @@ def main():
                          "demonstrated robot's stay within the URDF limits")
     a = ap.parse_args()
     errors = []
+    methods = a.methods.split(",")
     r = json.load(open(os.path.join(a.out, "results.json")))
-    for m in a.methods.split(","):
+    for m in methods:
         if m not in r.get("methods", {}):
             errors.append(f"method {m} missing")
             continue
@@ -38,7 +39,6 @@ def main():
                 errors.append(f"{m}/{s}: keys {sorted(e)}")
             elif not (e["n"] > 0 and math.isfinite(e["mse"]) and e["mse"] >= 0):
                 errors.append(f"{m}/{s}: {e}")
-    methods = a.methods.split(",")
     for s in ("non_switching", "switching"):
         if "B-BIP" not in methods or s not in a.sets.split(","):
             continue
@@ -57,7 +57,7 @@ def main():
                     and 0.0 <= e["t_bonferroni"] <= 1.0 and 0.0 <= e["wilcoxon_bonferroni"] <= 1.0):
                 errors.append(f"significance/{s}: paired {m}: {e} (difference of means {want})")
     md = open(os.path.join(a.out, "results.md")).read()
-    for m in a.methods.split(","):
+    for m in methods:
         if f"| {m} |" not in md:
             errors.append(f"results.md has no row for {m}")
     for f in filter(None, a.figures.split(",")):
@@ -73,7 +73,7 @@ def main():
         for key, demos in (("command_speed", "switching"),
                            ("command_speed_non_switching", "non-switching")):
             cs = r.get(key, {})
-            for m in ["truth"] + a.methods.split(","):
+            for m in ["truth"] + methods:
                 e = cs.get(m)
                 if e is None:
                     errors.append(f"{key}: {m} missing")

@@ -40,9 +40,8 @@ class ScratchDir {
   ScratchDir& operator=(ScratchDir&&) = delete;
 
   [[nodiscard]] const std::filesystem::path& path() const { return path_; }
-  operator const std::filesystem::path&() const {
-    return path_;
-  }  // NOLINT(google-explicit-constructor)
+  // Implicit on purpose: a ScratchDir goes wherever the code under test takes a path.
+  operator const std::filesystem::path&() const { return path_; }
   std::filesystem::path operator/(const std::filesystem::path& rel) const { return path_ / rel; }
 
  private:
