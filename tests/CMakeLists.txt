@@ -209,3 +209,10 @@ add_test(NAME eval.switch_bound
           --eval ${_eval}/reduced_hug/out --json ${_eval}/reduced_hug/switch_bound.json --check
           --aligned)
 set_tests_properties(eval.switch_bound PROPERTIES LABELS eval DEPENDS eval.reduced_hug)
+# The comparison over training seeds (seed_comparison.py): known answers on made-up runs (a
+# method above or below B-BIP on every demo, seeds that scatter, one person carrying the
+# difference), and on the reduced run its difference is the one in results.json.
+add_test(NAME eval.seed_comparison
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/eval/check_seed_comparison.py
+          ${_eval}/reduced_hug/out)
+set_tests_properties(eval.seed_comparison PROPERTIES LABELS eval DEPENDS eval.reduced_hug)
