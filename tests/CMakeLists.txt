@@ -216,3 +216,10 @@ add_test(NAME eval.seed_comparison
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/eval/check_seed_comparison.py
           ${_eval}/reduced_hug/out)
 set_tests_properties(eval.seed_comparison PROPERTIES LABELS eval DEPENDS eval.reduced_hug)
+# --filter-seed reaches the firmware filter: seed 1 gives the reduced run's B-BIP rows byte for
+# byte (it is the default), seed 2 other ones. Both runs write to one --out, so the firmware
+# replay for the reduced model's dimensions is built once.
+add_test(NAME eval.filter_seed
+  COMMAND sh -c "set -e; rm -rf \"$1/fs\"; for s in 2 1; do \"$0\" eval --data \"$1/ds\" --out \"$1/fs\" --methods B-BIP --filter-seed $s --no-figures > /dev/null; grep '^B-BIP,' \"$1/fs/per_demo.csv\" | sort > \"$1/fs_b$s.csv\"; done; grep '^B-BIP,' \"$1/out/per_demo.csv\" | sort | cmp - \"$1/fs_b1.csv\"; test -s \"$1/fs_b1.csv\"; if cmp -s \"$1/fs_b1.csv\" \"$1/fs_b2.csv\"; then exit 1; fi"
+          $<TARGET_FILE:bbip> ${_eval}/reduced_hug)
+set_tests_properties(eval.filter_seed PROPERTIES LABELS eval DEPENDS eval.reduced_hug)

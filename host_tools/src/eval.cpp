@@ -248,6 +248,7 @@ int run_eval(const EvalOptions& opt) {
       const auto& b = multi ? blob : blob_bip;
       const TrainedModel& model = multi ? bbip_model : bip_model;
       fw::FilterConfig fc;
+      fc.seed = opt.filter_seed;
       if (m == "B-BIP-paper") {  // the paper's: per-frame LDA posterior, not smoothed
         fc.class_evidence = fw::ClassEvidence::kLda;
         fc.class_smoothing_ticks = 0.0f;

@@ -168,7 +168,8 @@ int run_inspect(const std::string& path) {
         dims.state());
     const std::uint32_t n = u32(b::hdr::kSectionCount), table = u32(b::hdr::kTableOffset);
     if (n <= b::kMaxSections &&
-        static_cast<std::uint64_t>(table) + n * b::kSectionEntrySize <= bytes.size()) {
+        static_cast<std::uint64_t>(table) + static_cast<std::uint64_t>(n) * b::kSectionEntrySize <=
+            bytes.size()) {
       std::printf("  %-4s %5s %4s %4s %8s %8s %10s %8s\n", "tag", "index", "type", "flag", "offset",
                   "size", "shape", "crc");
       for (std::uint32_t i = 0; i < n; ++i) {
@@ -356,6 +357,10 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(1, 10000));
   ev_cmd->add_option("--seed", ev.seed, "LSTM seed")->capture_default_str();
+  ev_cmd
+      ->add_option("--filter-seed", ev.filter_seed,
+                   "noise seed of the firmware filters (B-BIP, BIP)")
+      ->capture_default_str();
   bool ev_no_figures = false;
   ev_cmd->add_flag("--no-figures", ev_no_figures, "skip the figures");
 

@@ -3,9 +3,10 @@
 
 1. On made-up per_demo.csv files with a known answer, through the command line: a method 10 %
    above B-BIP on every demo is "B-BIP lower", 10 % below is "LSTM lower"; seeds that scatter
-   +-10 % around B-BIP, and a difference carried by one person alone, are "equal at this
-   precision" (the seed spread and the person clustering are in the interval); the mean
-   difference is the mean of the seeds' means minus B-BIP's.
+   +-10 % around B-BIP, B-BIP runs (filter seeds) that scatter +-10 %, and a difference carried
+   by one person alone, are "equal at this precision" (both methods' seed spread and the person
+   clustering are in the interval); the mean difference is the mean of the seeds' means minus
+   the mean of B-BIP's runs.
 2. On a real `bbip eval` directory (argument 1), compared with itself as the only seed: the
    difference is its LSTM mean minus its B-BIP mean from results.json.
 
@@ -38,9 +39,9 @@ def write_eval(path, rows):
             f.write(f"{method},non_switching,{demo},300,{mse:.9g},,\n")
 
 
-def run(base, evals, tmp):
+def run(bases, evals, tmp):
     out = os.path.join(tmp, "r.json")
-    p = subprocess.run([sys.executable, SCRIPT, "--baseline", base, "--evals", *evals,
+    p = subprocess.run([sys.executable, SCRIPT, "--baseline", *bases, "--evals", *evals,
                         "--json", out], capture_output=True, text=True)
     print(p.stdout, end="")
     if p.returncode != 0:
@@ -55,15 +56,21 @@ def synthetic(tmp):
     demos = [f"left_high/p{p:02d}_d{d:02d}.csv" for p in range(1, 11) for d in range(1, 11)]
     b = dict(zip(demos, 0.003 * np.exp(rng.normal(0, 0.3, len(demos)))))
 
-    def case(name, factors):  # factors: one per seed, each a function demo -> multiplier
+    def case(name, factors, b_factors=(1.0,)):
+        # factors: one per LSTM seed, each a function demo -> multiplier of B-BIP's MSE;
+        # b_factors: one per B-BIP run (filter seed), multipliers of B-BIP's MSE
         dirs = []
         for s, fac in enumerate(factors):
             rows = [("LSTM", d, b[d] * fac(d) * (1 + 0.01 * rng.normal())) for d in demos]
             if s == 0:
-                rows += [("B-BIP", d, b[d]) for d in demos]
+                rows += [("B-BIP", d, b[d] * b_factors[0]) for d in demos]
             dirs.append(os.path.join(tmp, f"{name}_s{s + 1}"))
             write_eval(dirs[-1], rows)
-        return run(dirs[0], dirs, tmp), dirs
+        bases = [dirs[0]]
+        for r, f in enumerate(b_factors[1:]):
+            bases.append(os.path.join(tmp, f"{name}_b{r + 2}"))
+            write_eval(bases[-1], [("B-BIP", d, b[d] * f) for d in demos])
+        return run(bases, dirs, tmp), dirs
 
     r, dirs = case("above", [lambda d: 1.10] * 3)
     check(r is not None and r["verdict"] == "B-BIP lower", "10 % above on every demo: B-BIP lower")
@@ -82,6 +89,14 @@ def synthetic(tmp):
     r, _ = case("seeds", [lambda d: 1.10, lambda d: 0.90, lambda d: 1.12, lambda d: 0.92])
     check(r is not None and r["verdict"] == "equal at this precision",
           "seeds scattering +-10 %: equal (the seed spread is in the interval)")
+    r, _ = case("b_runs", [lambda d: 1.05] * 3, b_factors=(1.0, 1.02, 1.04))
+    check(r is not None and abs(r["diff"] - (1.05 - 1.02) * np.mean(list(b.values())))
+          < 2e-3 * np.mean(list(b.values())) and r["verdict"] == "B-BIP lower"
+          and r["n_b_bip_seeds"] == 3,
+          "three B-BIP runs: B-BIP is their mean (the method is 3 % above it)")
+    r, _ = case("b_scatter", [lambda d: 1.05] * 3, b_factors=(1.0, 1.2, 0.85, 1.15, 0.9))
+    check(r is not None and r["verdict"] == "equal at this precision",
+          "B-BIP runs scattering +-15 %: equal (B-BIP's seed spread is in the interval)")
     r, _ = case("one_person", [lambda d: 1.8 if "/p01_" in d else 0.99] * 3)
     check(r is not None and r["verdict"] == "equal at this precision"
           and r["ci95"][0] > 0 > r["person_clustered_ci95"][0],
@@ -96,7 +111,7 @@ def synthetic(tmp):
 
 
 def real(eval_dir, tmp):
-    r = run(eval_dir, [eval_dir], tmp)
+    r = run([eval_dir], [eval_dir], tmp)
     with open(os.path.join(eval_dir, "results.json")) as f:
         res = json.load(f)["methods"]
     want = res["LSTM"]["non_switching"]["mse"] - res["B-BIP"]["non_switching"]["mse"]

@@ -15,7 +15,8 @@ struct EvalOptions {
   std::filesystem::path test_dir;    // empty: the trainer's validation split + data/switching
   std::vector<std::string> methods;  // subset of B-BIP, BIP, ProMP, LSTM; empty = all
   int lstm_epochs = 40;
-  std::uint64_t seed = 1;
+  std::uint64_t seed = 1;         // the LSTM's training seed
+  std::uint64_t filter_seed = 1;  // the firmware filters' noise seed (B-BIP, B-BIP-paper, BIP)
   bool figures = true;
 };
 
