@@ -210,8 +210,9 @@ add_test(NAME eval.switch_bound
           --aligned)
 set_tests_properties(eval.switch_bound PROPERTIES LABELS eval DEPENDS eval.reduced_hug)
 # The comparison over training seeds (seed_comparison.py): known answers on made-up runs (a
-# method above or below B-BIP on every demo, seeds that scatter, one person carrying the
-# difference), and on the reduced run its difference is the one in results.json.
+# method above or below B-BIP on every demo, seeds that scatter, B-BIP over several filter
+# seeds, one person carrying the difference), and on the reduced run its difference is the one
+# in results.json.
 add_test(NAME eval.seed_comparison
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/eval/check_seed_comparison.py
           ${_eval}/reduced_hug/out)

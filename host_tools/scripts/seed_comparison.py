@@ -50,7 +50,7 @@ def person_of(demo):
     return m.group(1)
 
 
-def compare(bases, runs):
+def compare(bases, runs, method="LSTM"):
     """bases: B-BIP's {demo: MSE}, one per filter seed; runs: the method's, one per seed; all on
     the same demos."""
     demos = sorted(bases[0])
@@ -70,13 +70,14 @@ def compare(bases, runs):
     var = ((float(x.mean(axis=1).var(ddof=1)) / k if k > 1 else 0.0)
            + (float(bs.mean(axis=1).var(ddof=1)) / kb if kb > 1 else 0.0)
            + float(d_i.var(ddof=1)) / n)
-    half = 1.959964 * math.sqrt(var)
+    half = float(stats.norm.ppf(0.975)) * math.sqrt(var)
     people = defaultdict(list)
     for d, v in zip(demos, d_i):
         people[person_of(d)].append(v)
     pm = np.array([np.mean(v) for v in people.values()])
     phalf = float(stats.t.ppf(0.975, len(pm) - 1) * pm.std(ddof=1) / math.sqrt(len(pm)))
-    both = [mean - half, mean + half, float(pm.mean()) - phalf, float(pm.mean()) + phalf]
+    ci = [mean - half, mean + half]
+    person_ci = [float(pm.mean()) - phalf, float(pm.mean()) + phalf]
     return {
         "n_demos": int(n), "n_seeds": int(k), "n_b_bip_seeds": int(kb), "n_people": int(len(pm)),
         "b_bip_mse": ref,
@@ -85,11 +86,11 @@ def compare(bases, runs):
         "method_mse_seed_mean": float(x.mean()),
         "per_seed": seeds,
         "diff": mean,
-        "ci95": [mean - half, mean + half],
-        "relative_ci95": [(mean - half) / ref, (mean + half) / ref],
-        "person_clustered_ci95": both[2:],
-        "verdict": ("B-BIP lower" if min(both) > 0 else
-                    "method lower" if max(both) < 0 else "equal at this precision"),
+        "ci95": ci,
+        "relative_ci95": [v / ref for v in ci],
+        "person_clustered_ci95": person_ci,
+        "verdict": ("B-BIP lower" if min(ci + person_ci) > 0 else
+                    method + " lower" if max(ci + person_ci) < 0 else "equal at this precision"),
     }
 
 
@@ -103,9 +104,7 @@ def main():
     ap.add_argument("--json")
     a = ap.parse_args()
     r = compare([per_demo(e, "B-BIP", a.test_set) for e in a.baseline],
-                [per_demo(e, a.method, a.test_set) for e in a.evals])
-    if r["verdict"] == "method lower":
-        r["verdict"] = a.method + " lower"
+                [per_demo(e, a.method, a.test_set) for e in a.evals], a.method)
     ref = r["b_bip_mse"]
     per = " / ".join(f"{v:.5f}" for v in r["b_bip_mse_per_seed"])
     print(f"{a.test_set}: {r['n_demos']} demos of {r['n_people']} people, B-BIP {ref:.5f}"

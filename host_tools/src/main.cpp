@@ -359,7 +359,7 @@ int main(int argc, char** argv) {
   ev_cmd->add_option("--seed", ev.seed, "LSTM seed")->capture_default_str();
   ev_cmd
       ->add_option("--filter-seed", ev.filter_seed,
-                   "noise seed of the firmware filters (B-BIP, BIP)")
+                   "noise seed of the firmware filters (B-BIP, B-BIP-paper, BIP)")
       ->capture_default_str();
   bool ev_no_figures = false;
   ev_cmd->add_flag("--no-figures", ev_no_figures, "skip the figures");
