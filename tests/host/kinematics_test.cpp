@@ -25,9 +25,10 @@ const fs::path kBaxter = fs::path(BBIP_SHARED_DIR) / "robots/baxter/baxter.urdf"
 // The original Baxter URDF is not part of this repository: it sits in the shared folder beside
 // it (../shared, as on the CI machine). A checkout elsewhere skips the comparisons against it,
 // and says so; they run, and can fail, wherever the file is.
-#define BBIP_NEED_ORIGINAL_BAXTER()                                                     \
-  do {                                                                                  \
-    if (!fs::exists(kBaxter)) GTEST_SKIP() << "no original Baxter URDF at " << kBaxter; \
+#define BBIP_NEED_ORIGINAL_BAXTER()                                              \
+  do {                                                                           \
+    if (!fs::exists(kBaxter))                                                    \
+      GTEST_SKIP() << "cannot run here: no original Baxter URDF at " << kBaxter; \
   } while (0)
 const std::vector<std::pair<std::string, std::string>> kArms = {{"base", "left_gripper"},
                                                                 {"base", "right_gripper"}};
@@ -115,45 +116,82 @@ TEST(Kinematics, DefaultRobotAtZeroByHand) {
   EXPECT_NEAR(p(2), 0.118588 + up, 1e-6);
 }
 
-TEST(Kinematics, MatchesKdlOnOriginalBaxterRandomJoints) {
-  BBIP_NEED_ORIGINAL_BAXTER();
-  const auto model = urdf::parseURDFFile(kBaxter.string());
-  ASSERT_TRUE(model);
-  const auto ours = bbip::host::load_default_robot();
-  const auto original = bbip::host::load_robot(kBaxter, kArms);
+// The firmware FK of both arms (chains read by our loader from chain_file) against KDL's (chains
+// built from kdl_file): the worst tip position and rotation error over 1000 random configurations
+// per arm, within the limits.
+struct FkError {
+  double position = 0.0;  // m
+  double rotation = 0.0;  // largest |R_ours - R_kdl| entry
+};
+FkError fk_error_against_kdl(const fs::path& kdl_file, const fs::path& chain_file) {
+  const auto model = urdf::parseURDFFile(kdl_file.string());
+  if (!model) {
+    ADD_FAILURE() << "urdfdom cannot parse " << kdl_file;
+    return {1e9, 1e9};
+  }
+  const auto robot = bbip::host::load_robot(chain_file, kArms);
   std::mt19937_64 rng(42);
-  double worst = 0.0;
+  FkError worst;
   for (std::size_t arm = 0; arm < 2; ++arm) {
     KDL::Chain kc = kdl_chain(*model, kArms[arm].first, kArms[arm].second);
-    ASSERT_EQ(kc.getNrOfJoints(), 7u);
+    EXPECT_EQ(kc.getNrOfJoints(), 7u);
     KDL::ChainFkSolverPos_recursive solver(kc);
-    const auto our_chain = ours.chains[arm].to_arm_chain<7>();
-    const auto orig_chain = original.chains[arm].to_arm_chain<7>();
+    const auto chain = robot.chains[arm].to_arm_chain<7>();
     for (int trial = 0; trial < 1000; ++trial) {
       Q7 q;
       KDL::JntArray jq(7);
       for (int j = 0; j < 7; ++j) {
-        const auto& lim = our_chain.limit[static_cast<std::size_t>(j)];
+        const auto& lim = chain.limit[static_cast<std::size_t>(j)];
         q(j) = std::uniform_real_distribution<double>(lim.lower, lim.upper)(rng);
         jq(static_cast<unsigned>(j)) = q(j);
       }
       KDL::Frame f;
-      ASSERT_GE(solver.JntToCart(jq, f), 0);
-      const Vec3<double> want(f.p.x(), f.p.y(), f.p.z());
+      EXPECT_GE(solver.JntToCart(jq, f), 0);
       bbip::fw::ChainFrames<double, 7> frames;
-      bbip::fw::forward_kinematics(our_chain, q, frames);
-      worst = std::max(worst, (frames.tip.p - want).norm());
+      bbip::fw::forward_kinematics(chain, q, frames);
+      worst.position =
+          std::max(worst.position, (frames.tip.p - Vec3<double>(f.p.x(), f.p.y(), f.p.z())).norm());
       for (int r = 0; r < 3; ++r) {
         for (int c = 0; c < 3; ++c) {
-          EXPECT_NEAR(frames.tip.R(r, c), f.M(static_cast<unsigned>(r), static_cast<unsigned>(c)),
-                      1e-9);
+          worst.rotation = std::max(
+              worst.rotation, std::abs(frames.tip.R(r, c) -
+                                       f.M(static_cast<unsigned>(r), static_cast<unsigned>(c))));
         }
       }
-      worst = std::max(worst, (bbip::fw::tip_position(orig_chain, q) - want).norm());
     }
   }
-  EXPECT_LT(worst, 1e-6);
-  std::printf("worst FK position error vs KDL over 2000 random configurations: %.3g m\n", worst);
+  return worst;
+}
+
+// Both are double-precision compositions of the same ~10 transforms in different orders, so they
+// agree to a few ulps of a 1 m reach: measured 6.8e-16 m in position and 7.8e-16 in the rotation
+// entries, on either file (build/release/bin/kinematics_test --gtest_filter=*Kdl*). The bound,
+// 1e-14, is over ten times that; a wrong axis, sign or origin anywhere is off by millimetres.
+constexpr double kFkBound = 1e-14;
+
+TEST(Kinematics, MatchesKdlOnCommittedRobotRandomJoints) {
+  const fs::path urdf = bbip::host::default_robot_urdf();
+  const FkError e = fk_error_against_kdl(urdf, urdf);
+  std::printf(
+      "committed robot: worst FK error vs KDL over 2000 random configurations: "
+      "position %.3g m, rotation %.3g\n",
+      e.position, e.rotation);
+  EXPECT_LT(e.position, kFkBound);
+  EXPECT_LT(e.rotation, kFkBound);
+}
+
+TEST(Kinematics, MatchesKdlOnOriginalBaxterRandomJoints) {
+  BBIP_NEED_ORIGINAL_BAXTER();
+  // Our loader on the original, and the committed robot's chains, against KDL on the original.
+  for (const fs::path& chains : {kBaxter, bbip::host::default_robot_urdf()}) {
+    const FkError e = fk_error_against_kdl(kBaxter, chains);
+    std::printf(
+        "KDL on the original Baxter, our chains from %s: worst FK error over 2000 random "
+        "configurations: position %.3g m, rotation %.3g\n",
+        chains.filename().c_str(), e.position, e.rotation);
+    EXPECT_LT(e.position, kFkBound);
+    EXPECT_LT(e.rotation, kFkBound);
+  }
 }
 
 TEST(Kinematics, FloatFkAgreesWithDouble) {

@@ -144,7 +144,6 @@ TEST(Synth, WithinJointLimitsAndArmsApart) {
           ASSERT_GE(qr(static_cast<int>(j)), right.limit[j].lower) << d.path;
           ASSERT_LE(qr(static_cast<int>(j)), right.limit[j].upper) << d.path;
         }
-        if (i % 4 != 0) continue;
         bbip::fw::ChainFrames<double, 7> fl, fr;
         bbip::fw::forward_kinematics(left, ql, fl);
         bbip::fw::forward_kinematics(right, qr, fr);
@@ -160,7 +159,10 @@ TEST(Synth, WithinJointLimitsAndArmsApart) {
       }
     }
   }
-  EXPECT_GT(min_clear, 0.0);  // no interpenetration (the simulator keeps >= 2 cm)
+  // The simulator draws again any demo whose commanded arms come within 2 cm (synth.cpp); the
+  // file's 6 decimals of radians move a capsule by under 1e-5 m at a 1.2 m reach.
+  std::printf("min arm-arm capsule clearance over every frame: %.4f m\n", min_clear);
+  EXPECT_GE(min_clear, 0.02 - 1e-5);
 }
 
 // Mean (left wrist z - right wrist z) over a window of each demo's frames, per class.
@@ -383,9 +385,84 @@ TEST(Synth, GlitchesAreInjectedAndRecorded) {
   const auto changed = (diff.array() > 1e-12).count();
   EXPECT_GE(changed, 4);
   EXPECT_LE(changed, 12);
-  // The dataset's truth file lists them.
-  const auto truth = slurp(small_dataset() / "synth_truth.csv");
-  EXPECT_NE(truth.find("file,label,person,duration_s"), std::string::npos);
+}
+
+TEST(Synth, TruthFileListsEveryGlitchWhereItIs) {
+  // A dataset where half the demos glitch: the truth file has one row per demo, and a row names
+  // a glitch (column@start s+frames) exactly when the file differs from the demo drawn without
+  // one, and then only in that column and those frames.
+  const bbip::test::ScratchDir dir("synth_glitch_truth");
+  SynthOptions o;
+  o.out = dir.path();
+  o.seed = 4;
+  o.participants = 3;
+  o.demos_per_class = 2;
+  o.switching_demos = 1;
+  o.outlier_fraction = 0.5;
+  bbip::host::synthesize(o, robot());
+  bbip::host::HugSimulator sim(robot());
+  const auto header = sim.header();
+  std::ifstream truth(dir / "synth_truth.csv");
+  std::string line;
+  std::getline(truth, line);
+  ASSERT_EQ(line.rfind("file,label,person,duration_s,lag_s,height_m,distance_m,arm_length_m,"
+                       "switch_phase,glitch,",
+                       0),
+            0u);
+  int rows = 0, glitched = 0;
+  while (std::getline(truth, line)) {
+    std::vector<std::string> cols;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');)
+      cols.push_back(c);
+    ASSERT_GE(cols.size(), 10u) << line;
+    ++rows;
+    const std::string& file = cols[0];
+    const auto demo = bbip::host::read_csv(dir / file);
+    if (file.rfind("switching/", 0) == 0) {
+      EXPECT_EQ(cols[9], "") << file << ": switching demos never glitch";
+      continue;
+    }
+    // <class>/pPP_dDD.csv
+    const auto& classes = bbip::host::HugSimulator::classes();
+    const auto c = std::find(classes.begin(), classes.end(), cols[1]) - classes.begin();
+    ASSERT_LT(static_cast<std::size_t>(c), classes.size()) << file;
+    const int person = std::stoi(file.substr(file.find("/p") + 2, 2)) - 1;
+    const int d = std::stoi(file.substr(file.find("_d") + 2, 2)) - 1;
+    const auto clean = sim.generate(o.seed, "demo", person, d, static_cast<int>(c),
+                                    static_cast<int>(c), true, 0.0);
+    ASSERT_EQ(demo.values.rows(), clean.table.rows()) << file;
+    const Eigen::MatrixXd diff = (demo.values - clean.table).cwiseAbs();
+    if (cols[9].empty()) {
+      EXPECT_LT(diff.maxCoeff(), 5e-7)
+          << file << " differs from its clean draw but lists no glitch";
+      continue;
+    }
+    ++glitched;
+    const auto at = cols[9].find('@'), plus = cols[9].find("s+");
+    ASSERT_TRUE(at != std::string::npos && plus != std::string::npos) << cols[9];
+    const std::string column = cols[9].substr(0, at);
+    const auto col = std::find(header.begin(), header.end(), column) - header.begin();
+    ASSERT_LT(static_cast<std::size_t>(col), header.size()) << cols[9];
+    const auto start = std::lround(std::stod(cols[9].substr(at + 1, plus - at - 1)) * 120.0);
+    const auto len = std::stol(cols[9].substr(plus + 2));
+    for (Eigen::Index i = 0; i < diff.rows(); ++i) {
+      for (Eigen::Index k = 0; k < diff.cols(); ++k) {
+        const bool inside = k == col && i >= start && i < start + len;
+        if (inside) {
+          EXPECT_GE(diff(i, k), 0.5 - 1e-6) << file << " frame " << i << ": glitch " << cols[9];
+        } else {
+          ASSERT_LT(diff(i, k), 5e-7)
+              << file << " frame " << i << " column " << header[static_cast<std::size_t>(k)]
+              << " differs outside the listed glitch " << cols[9];
+        }
+      }
+    }
+  }
+  EXPECT_EQ(rows, 3 * 3 * 2 + 2 * 1);
+  std::printf("%d of %d class demos glitched\n", glitched, 3 * 3 * 2);
+  EXPECT_GT(glitched, 0);
+  EXPECT_LT(glitched, 18);
 }
 
 TEST(Synth, RejectsBadOptions) {

@@ -214,18 +214,29 @@ TEST(Train, InjectedGlitchesAreDropped) {
   std::set<std::string> dropped;
   for (const auto& [cls, s] : t.report.split)
     dropped.insert(s.dropped.begin(), s.dropped.end());
-  int glitched = 0;
+  int glitched = 0, good = 0, good_dropped = 0;
   while (std::getline(truth, line)) {
     std::vector<std::string> cols;
     std::stringstream ss(line);
     for (std::string c; std::getline(ss, c, ',');)
       cols.push_back(c);
-    if (cols.size() > 9 && !cols[9].empty()) {
+    ASSERT_GT(cols.size(), 9u) << line;
+    if (!cols[9].empty()) {
       ++glitched;
       EXPECT_TRUE(dropped.count(cols[0])) << cols[0] << " (" << cols[9] << ") was not dropped";
+    } else {
+      ++good;
+      good_dropped += static_cast<int>(dropped.count(cols[0]));
     }
   }
+  std::printf("glitched demos %d (all dropped), good demos dropped %d of %d\n", glitched,
+              good_dropped, good);
   EXPECT_GT(glitched, 0);
+  EXPECT_EQ(glitched + good, 225);
+  // A rule that dropped everything would drop every glitch too. The 4-sigma rule also drops the
+  // natural tails of 15 people's spread: 13 of the default dataset's 661 good demos (2 %), and 5
+  // of 202 here (2.5 %). The bound, 10 (5 %), is twice that.
+  EXPECT_LE(good_dropped, 10);
 }
 
 TEST(Train, ModelStructure) {

@@ -125,11 +125,13 @@ TEST(Runtime, DoublePrecisionInstantiationAgreesWithFloat) {
   std::printf(
       "float vs double over %zu ticks: controlled %.3g rad, class probability %.3g, phase %.3g\n",
       of.size(), worst, worst_p, worst_phase);
-  // Bound: see docs/runtime.md (float rounding of ~1e-7 relative, amplified by the gain over a
-  // few hundred ticks; the LDA posterior is a smooth function of the observation).
-  EXPECT_LT(worst, 1e-3);
-  EXPECT_LT(worst_p, 1e-3);
-  EXPECT_LT(worst_phase, 1e-3);
+  // Measured (docs/runtime.md): 3.1e-6 rad, 1.7e-5 and 1.8e-6: float rounding (6e-8 relative)
+  // amplified by the gain over a few hundred ticks. Both runs are deterministic, so the numbers
+  // move only when the code does; the bounds are about three times them. A precision bug (a
+  // constant or an accumulator kept in float where the double path differs) shows at 1e-4+.
+  EXPECT_LT(worst, 1e-5);
+  EXPECT_LT(worst_p, 5e-5);
+  EXPECT_LT(worst_phase, 5e-6);
 }
 
 TEST(Runtime, MissingObservationIsPredictOnly) {
@@ -266,8 +268,8 @@ TEST(Runtime, BlobWithoutEvidenceNoiseUsesR) {
   EXPECT_GT(differs, 0.1);
 }
 
-// The low-pass on the class probabilities (default 3 ticks): no tick moves a probability by more
-// than a = 1 - exp(-1/tau) (the posterior of a frame is in [0, 1]); without it the default
+// The low-pass on the class probabilities (default 5 ticks, 6 here): no tick moves a probability
+// by more than a = 1 - exp(-1/tau) (the posterior of a frame is in [0, 1]); without it the default
 // evidence moves a probability by more than twice that within one tick on the golden switching
 // demo (0.60 with the look-ahead; 0.44 with the frame alone, 0.88 with the pure classes).
 TEST(Runtime, ClassSmoothingBoundsTheChangePerTick) {
