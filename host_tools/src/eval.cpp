@@ -367,7 +367,9 @@ int run_eval(const EvalOptions& opt) {
   }
   // One trace per test demo: the switching demos' in traces/, the non-switching ones' in
   // traces/non_switching/ (the report's command speeds read both; the figures only the first).
+  // Written anew: traces left by an earlier run on other demos would join the report's speeds.
   const fs::path traces = opt.out / "traces";
+  fs::remove_all(traces);
   fs::create_directories(traces / "non_switching");
   for (std::size_t i = 0; i < tests.size(); ++i) {
     const Demo& d = *tests[i].demo;

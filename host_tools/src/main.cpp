@@ -305,6 +305,9 @@ int main(int argc, char** argv) {
                 "also write each switching demo's twin without the switch here (same person and "
                 "noise; for host_tools/scripts/switch_bound.py)");
   s->add_option("--config", synth_config, "model config naming the robot (default: hug_default)");
+  s->add_flag("--overwrite", synth.overwrite,
+              "replace an earlier bbip synth dataset in --out (and --unswitched); a folder that "
+              "is not empty is refused otherwise");
 
   std::string data_dir, data_config;
   auto* d = app.add_subcommand("data", "read a dataset (validating every file) and summarise it");

@@ -469,6 +469,34 @@ GeneratedDemo HugSimulator::generate(std::uint64_t seed, const std::string& stre
                            label);
 }
 
+namespace {
+
+// Makes `dir` an empty folder to write a dataset into (SynthOptions::overwrite).
+void prepare_output(const std::filesystem::path& dir, bool overwrite) {
+  namespace fs = std::filesystem;
+  if (!fs::exists(dir)) return;
+  if (!fs::is_directory(dir))
+    throw std::runtime_error("synth: " + dir.string() + " is not a folder");
+  if (fs::is_empty(dir)) return;
+  if (!overwrite) {
+    throw std::runtime_error("synth: " + dir.string() +
+                             " is not empty (pass --overwrite to replace an earlier bbip synth "
+                             "dataset there)");
+  }
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (e.is_directory()) continue;
+    if (!e.is_regular_file() || e.path().extension() != ".csv") {
+      throw std::runtime_error("synth: --overwrite: " + e.path().string() +
+                               " is not something bbip synth writes; remove it first or write "
+                               "elsewhere");
+    }
+  }
+  for (const auto& e : fs::directory_iterator(dir))
+    fs::remove_all(e.path());
+}
+
+}  // namespace
+
 SynthResult synthesize(const SynthOptions& o, const RobotDescription& robot) {
   if (o.participants < 1 || o.demos_per_class < 1 || o.switching_demos < 0 ||
       o.switching_participants < 1 || !(o.rate_hz > 0)) {
@@ -476,6 +504,8 @@ SynthResult synthesize(const SynthOptions& o, const RobotDescription& robot) {
         "synth: participants, demos per class and switching people must "
         "be >= 1, switching demos >= 0, rate > 0");
   }
+  prepare_output(o.out, o.overwrite);
+  if (!o.unswitched_out.empty()) prepare_output(o.unswitched_out, o.overwrite);
   const auto start = std::chrono::steady_clock::now();
   const HugSimulator sim(robot, o.rate_hz);
   SynthResult res;

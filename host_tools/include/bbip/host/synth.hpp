@@ -32,6 +32,10 @@ struct SynthOptions {
   // switches): what the demo would have been without the switch, for the information bound
   // of host_tools/scripts/switch_bound.py. Not part of the dataset.
   std::filesystem::path unswitched_out;
+  // An output folder that is not empty is refused (a stale demo left there would join the new
+  // dataset unnoticed). With overwrite, a folder holding only what bbip synth writes (folders of
+  // .csv files) is emptied first; anything else in it is still refused, so no other data is lost.
+  bool overwrite = false;
 };
 
 // Everything the simulator drew for one demo (also written to <out>/synth_truth.csv).
