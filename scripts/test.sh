@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Every test: set up, then build and run ctest in the release and the asan (ASan+UBSan) presets.
+# A skipped test fails the run unless it says why it cannot run here (scripts/check_skips.py).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
@@ -7,5 +8,8 @@ for preset in release asan; do
   echo "=== preset $preset"
   cmake --preset "$preset" >/dev/null
   cmake --build --preset "$preset"
-  ctest --preset "$preset"
+  junit="$PWD/build/$preset/ctest-junit.xml"
+  rm -f "$junit"
+  ctest --preset "$preset" --output-junit "$junit"
+  scripts/check_skips.py "$junit"
 done

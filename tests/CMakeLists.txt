@@ -20,19 +20,34 @@ target_link_libraries(kinematics_test PRIVATE ${orocos_kdl_LIBRARIES})
 bbip_add_gtest(dataset_test LABELS dataset SOURCES host/dataset_test.cpp)
 bbip_add_gtest(synth_test LABELS synth SOURCES host/synth_test.cpp)
 
+# Tests that read another test's output name it as a ctest fixture (FIXTURES_SETUP /
+# FIXTURES_REQUIRED), never by DEPENDS alone: `ctest -L <label>` and `ctest -R <name>` then run
+# the setup first in a fresh build folder, and every setup removes its old output before writing
+# (test honesty.test_properties checks both). Command-line checks go through
+# tools/expect_run.sh, which checks the exit code and the output together.
+set(BBIP_EXPECT_RUN ${CMAKE_CURRENT_SOURCE_DIR}/tools/expect_run.sh)
+
 # The command line end to end: a small simulated dataset, read back through `bbip data`.
 set(_cli_out ${CMAKE_CURRENT_BINARY_DIR}/cli_dataset)
 add_test(NAME cli.synth_small
-  COMMAND $<TARGET_FILE:bbip> synth --out ${_cli_out} --participants 2 --demos-per-class 2
-          --switching-demos 2 --seed 7)
-add_test(NAME cli.data_summary COMMAND $<TARGET_FILE:bbip> data --data ${_cli_out})
-set_tests_properties(cli.data_summary PROPERTIES DEPENDS cli.synth_small
-  PASS_REGULAR_EXPRESSION "left_high +4 demos.*switching/right_high_to_left_high +2 demos")
+  COMMAND sh -c "rm -rf \"$1\" && \"$0\" synth --out \"$1\" --participants 2 --demos-per-class 2 --switching-demos 2 --seed 7"
+          $<TARGET_FILE:bbip> ${_cli_out})
+set_tests_properties(cli.synth_small PROPERTIES FIXTURES_SETUP small_dataset)
+add_test(NAME cli.data_summary
+  COMMAND ${BBIP_EXPECT_RUN} --match "left_high +4 demos"
+          --match "switching/right_high_to_left_high +2 demos" -- $<TARGET_FILE:bbip> data --data ${_cli_out})
+set_tests_properties(cli.data_summary PROPERTIES FIXTURES_REQUIRED small_dataset)
+# An output folder with something in it is refused, and --overwrite replaces an earlier dataset
+# (a stale demo left there is gone) but not a folder with other files in it.
+add_test(NAME cli.synth_output_folder
+  COMMAND sh -c "set -e; d=\"$2/synth_out\"; rm -rf \"$d\"; mkdir -p \"$d/middle\"; echo stale > \"$d/middle/p09_d09.csv\"; \"$1\" --rc 1 --match 'is not empty .*--overwrite' -- \"$0\" synth --out \"$d\" --participants 1 --demos-per-class 1 --switching-demos 0; test -f \"$d/middle/p09_d09.csv\"; \"$0\" synth --out \"$d\" --participants 1 --demos-per-class 1 --switching-demos 0 --overwrite > /dev/null; test ! -e \"$d/middle/p09_d09.csv\"; test -f \"$d/middle/p01_d01.csv\"; echo notes > \"$d/notes.txt\"; \"$1\" --rc 1 --match 'notes.txt is not something bbip synth writes' -- \"$0\" synth --out \"$d\" --participants 1 --demos-per-class 1 --switching-demos 0 --overwrite; test -f \"$d/notes.txt\"; test -f \"$d/middle/p01_d01.csv\""
+          $<TARGET_FILE:bbip> ${BBIP_EXPECT_RUN} ${CMAKE_CURRENT_BINARY_DIR})
 # A bad file: exit code 1 (not a crash) and the located message.
 add_test(NAME cli.data_rejects_bad_dir
-  COMMAND sh -c "out=$(\"$0\" data --data \"$1\" 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 1 ] && echo \"$out\" | grep -q \"bad.csv:3:2: column 'head_x': non-finite value 'nan'\""
-          $<TARGET_FILE:bbip> ${CMAKE_CURRENT_SOURCE_DIR}/data/broken_dataset)
-set_tests_properties(cli.synth_small cli.data_summary cli.data_rejects_bad_dir PROPERTIES LABELS "synth;dataset")
+  COMMAND ${BBIP_EXPECT_RUN} --rc 1 --match "bad.csv:3:2: column 'head_x': non-finite value 'nan'"
+          -- $<TARGET_FILE:bbip> data --data ${CMAKE_CURRENT_SOURCE_DIR}/data/broken_dataset)
+set_tests_properties(cli.synth_small cli.data_summary cli.data_rejects_bad_dir cli.synth_output_folder
+  PROPERTIES LABELS "synth;dataset")
 
 # The simulator's figure script (docs/dataset.md), on the small dataset.
 find_program(BBIP_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
@@ -40,7 +55,7 @@ if(BBIP_SYSTEM_PYTHON)
   add_test(NAME plot.dataset_figure
     COMMAND ${BBIP_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/host_tools/scripts/plot_dataset.py
             --data ${_cli_out} --out ${CMAKE_CURRENT_BINARY_DIR}/dataset_small.png)
-  set_tests_properties(plot.dataset_figure PROPERTIES DEPENDS cli.synth_small LABELS synth)
+  set_tests_properties(plot.dataset_figure PROPERTIES FIXTURES_REQUIRED small_dataset LABELS synth)
   # The separability check with history (docs/tuning.md, "Where the non-switching error goes"):
   # both tables (accuracy, probability of the true class) with all ten tenths and six columns,
   # and late in the hug (last tenth) one frame's LDA tells the class on held-out people.
@@ -48,7 +63,8 @@ if(BBIP_SYSTEM_PYTHON)
     COMMAND sh -c "out=$(\"$0\" \"$1\" --data \"$2\" --out \"$3\" --separability --history) || exit 1; echo \"$out\"; echo \"$out\" | awk '/every 6th frame/ {t++; next} t == 1 && NF == 7 {n++; last = $2} t == 2 && NF == 7 {m++} END {exit !(n == 10 && m == 10 && last >= 0.9)}'"
             ${BBIP_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/host_tools/scripts/plot_dataset.py
             ${_cli_out} ${CMAKE_CURRENT_BINARY_DIR}/dataset_small_sep.png)
-  set_tests_properties(plot.separability_history PROPERTIES DEPENDS cli.synth_small LABELS synth)
+  set_tests_properties(plot.separability_history PROPERTIES FIXTURES_REQUIRED small_dataset
+    LABELS synth)
 endif()
 
 # Trainer and model blob (issue 3).
@@ -57,19 +73,20 @@ bbip_add_gtest(train_test LABELS "train;blob" SOURCES host/train_test.cpp)
 
 set(_model_dir ${CMAKE_CURRENT_BINARY_DIR}/cli_model)
 add_test(NAME cli.train_small
-  COMMAND sh -c "mkdir -p \"$1\" && \"$0\" train --data \"$2\" --out \"$1/model.blob\""
-          $<TARGET_FILE:bbip> ${_model_dir} ${_cli_out})
-set_tests_properties(cli.train_small PROPERTIES DEPENDS cli.synth_small
-  PASS_REGULAR_EXPRESSION "model [0-9a-f]+: 3 classes")
-add_test(NAME cli.inspect_good COMMAND $<TARGET_FILE:bbip> inspect ${_model_dir}/model.blob)
-set_tests_properties(cli.inspect_good PROPERTIES DEPENDS cli.train_small
-  PASS_REGULAR_EXPRESSION "verification: ok")
+  COMMAND sh -c "rm -rf \"$1\" && mkdir -p \"$1\" && \"$3\" --match 'model [0-9a-f]+: 3 classes' -- \"$0\" train --data \"$2\" --out \"$1/model.blob\""
+          $<TARGET_FILE:bbip> ${_model_dir} ${_cli_out} ${BBIP_EXPECT_RUN})
+set_tests_properties(cli.train_small PROPERTIES FIXTURES_REQUIRED small_dataset
+  FIXTURES_SETUP small_model)
+add_test(NAME cli.inspect_good
+  COMMAND ${BBIP_EXPECT_RUN} --match "verification: ok"
+          -- $<TARGET_FILE:bbip> inspect ${_model_dir}/model.blob)
+set_tests_properties(cli.inspect_good PROPERTIES FIXTURES_REQUIRED small_model)
 # A corrupted copy: exit 1 and the status name.
 # One byte in the middle of the blob, inside the ensembles (the bulk of it), not in padding.
 add_test(NAME cli.inspect_corrupt
   COMMAND sh -c "cp \"$1/model.blob\" \"$1/bad.blob\" && printf '\\377' | dd of=\"$1/bad.blob\" bs=1 seek=$(( $(stat -c %s \"$1/bad.blob\") / 2 )) conv=notrunc 2>/dev/null; out=$(\"$0\" inspect \"$1/bad.blob\"); rc=$?; echo \"$out\"; [ $rc -eq 1 ] && echo \"$out\" | grep -q 'verification FAILED: section_crc_mismatch'"
           $<TARGET_FILE:bbip> ${_model_dir})
-set_tests_properties(cli.inspect_corrupt PROPERTIES DEPENDS cli.train_small)
+set_tests_properties(cli.inspect_corrupt PROPERTIES FIXTURES_REQUIRED small_model)
 set_tests_properties(cli.train_small cli.inspect_good cli.inspect_corrupt PROPERTIES LABELS "blob;train")
 
 # Runtime, codegen and replay (issue 4).
@@ -97,6 +114,11 @@ target_compile_options(tick_benchmark_fast PRIVATE -march=native -ffast-math -ff
 # A smoke run so the benchmark binary keeps working (one short repetition, no timing asserted).
 add_test(NAME bench.tick_smoke COMMAND tick_benchmark --benchmark_min_time=0.01)
 set_tests_properties(bench.tick_smoke PROPERTIES LABELS runtime)
+# Its positive control: on a blob that does not verify, the benchmark binary exits 1.
+add_test(NAME bench.tick_corrupt_blob
+  COMMAND ${BBIP_EXPECT_RUN} --rc 1 --match "blob does not verify"
+          -- env BBIP_BENCH_CORRUPT_BLOB=1 $<TARGET_FILE:tick_benchmark> --benchmark_min_time=0.01)
+set_tests_properties(bench.tick_corrupt_blob PROPERTIES LABELS "runtime;honesty")
 
 # The tiny 2-class model: dataset -> bbip train -> bbip-codegen -> its own firmware instantiation.
 add_executable(make_toy_dataset tools/make_toy_dataset.cpp)
@@ -158,15 +180,31 @@ add_test(NAME models.default_blobs_reproduce
 add_test(NAME cli.codegen
   COMMAND sh -c "\"$0\" codegen \"$1\" --out \"$2\" --name hug && grep -q 'kMembersPerClass' \"$2/model_dims.hpp\" && grep -q 'alignas(16) const std::uint8_t kBlob' \"$2/model_data.cpp\""
           $<TARGET_FILE:bbip> ${PROJECT_SOURCE_DIR}/codegen/models/hug_default.blob ${CMAKE_CURRENT_BINARY_DIR}/codegen_cli)
-set_tests_properties(cli.replay_unknown_dims cli.replay_symlinked_demos golden.switching_replay golden.switching_replay_pure_classes models.default_blobs_reproduce cli.codegen
+set_tests_properties(cli.replay_unknown_dims cli.replay_symlinked_demos golden.switching_replay
+  golden.switching_replay_frame_evidence golden.switching_replay_pure_classes
+  models.default_blobs_reproduce cli.codegen
   PROPERTIES LABELS runtime)
 
 # The firmware library must not reference any allocator: nm over the default firmware filter,
 # the verifier and the model data (DESIGN.md section 5).
 add_test(NAME firmware.no_allocator_symbols
-  COMMAND sh -c "syms=$(nm -C \"$0\" \"$1\" \"$2\" | grep -E ' U (malloc|calloc|realloc|free|operator new|operator delete|__cxa_allocate_exception|__cxa_throw)'); if [ -n \"$syms\" ]; then echo \"allocator or exception symbols referenced:\"; echo \"$syms\"; exit 1; fi; nm -C \"$0\" | grep -q 'default_filter_tick' && echo 'no allocator or exception symbols in the firmware libraries'"
+  COMMAND sh -c "\"$0\" \"$1\" \"$2\" \"$3\" && nm -C \"$1\" | grep -q 'default_filter_tick'"
+          ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_no_allocators.sh
           $<TARGET_FILE:bbip_firmware_default> $<TARGET_FILE:bbip_blob_verify> $<TARGET_FILE:bbip_model_hug_default>)
 set_tests_properties(firmware.no_allocator_symbols PROPERTIES LABELS runtime)
+# Its positive control: a library that calls every allocator is refused, each one named.
+add_library(bbip_allocating_control STATIC tools/allocating.cpp)
+target_link_libraries(bbip_allocating_control PRIVATE bbip_warnings)
+add_test(NAME firmware.no_allocator_symbols_control
+  COMMAND ${BBIP_EXPECT_RUN} --rc 1 --match " U malloc" --match " U calloc" --match " U realloc"
+          --match " U free" --match " U aligned_alloc" --match " U posix_memalign"
+          --match " U memalign" --match " U valloc" --match " U pvalloc"
+          --match " U operator new\\(unsigned long\\)$"
+          --match " U operator new\\(unsigned long, std::align_val_t\\)"
+          --match " U __cxa_throw" --match " U __cxa_allocate_exception"
+          -- ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_no_allocators.sh
+          $<TARGET_FILE:bbip_allocating_control>)
+set_tests_properties(firmware.no_allocator_symbols_control PROPERTIES LABELS "runtime;honesty")
 
 # Evaluation (issue 5): the ProMP baseline, replay files, and `bbip eval` end to end on small
 # datasets. Both end-to-end runs train models whose dimensions are not compiled into bbip, so the
@@ -179,19 +217,21 @@ add_test(NAME eval.other_dimensions
   COMMAND sh -c "set -e; rm -rf \"$2\"; \"$1\" \"$2/ds\" 3 12 4 2 7 6; printf 'dataset:\\n  observed: [o0, o1, o2, o3]\\n  controlled: [c0, c1]\\nbasis: {count: 5, width: 0.03}\\nfilter: {measurement_noise_scale: 30.0}\\n' > \"$2/toy.yaml\"; \"$0\" eval --data \"$2/ds\" --config \"$2/toy.yaml\" --out \"$2/out\" --lstm-epochs 2; /usr/bin/python3 \"$3\" \"$2/out\" --methods B-BIP,BIP,ProMP,LSTM --sets non_switching,switching,k0_to_k1 --bbip-beats-bip switching"
           $<TARGET_FILE:bbip> $<TARGET_FILE:make_toy_dataset> "${_eval}/other dims'q"
           ${CMAKE_CURRENT_SOURCE_DIR}/eval/check_results.py)
-# The reduced evaluation of the hug benchmark: 2 people x 6 demos per class, 4 switching demos.
+# The reduced evaluation of the hug benchmark: 3 people x 6 demos per class, 4 switching demos
+# per transition (fixture reduced_hug: the tests below read its output).
 add_test(NAME eval.reduced_hug
   COMMAND sh -c "set -e; rm -rf \"$1\"; \"$0\" synth --out \"$1/ds\" --participants 3 --demos-per-class 6 --switching-demos 4 --unswitched \"$1/twins\" > /dev/null; \"$0\" eval --data \"$1/ds\" --out \"$1/out\" --lstm-epochs 2; /usr/bin/python3 \"$2\" \"$1/out\" --methods B-BIP,BIP,ProMP,LSTM --sets non_switching,switching,left_high_to_right_high,right_high_to_left_high --figures fig5_lag.png,fig6_switching.png --command-speed"
           $<TARGET_FILE:bbip> ${_eval}/reduced_hug ${CMAKE_CURRENT_SOURCE_DIR}/eval/check_results.py)
 set_tests_properties(eval.other_dimensions eval.reduced_hug PROPERTIES LABELS eval TIMEOUT 900
   RUN_SERIAL TRUE)
+set_tests_properties(eval.reduced_hug PROPERTIES FIXTURES_SETUP reduced_hug)
 # Bad input to the evaluator: a --test-dir with a non-finite value fails with the located message
 # (exit code 1) before anything is trained; an unknown method is named.
 add_test(NAME eval.rejects_bad_input
   COMMAND sh -c "out=$(\"$0\" eval --data \"$1\" --test-dir \"$2\" --out \"$3\" 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 1 ] || exit 1; echo \"$out\" | grep -q \"bad.csv:3:2: column 'head_x': non-finite value 'nan'\" || exit 1; if echo \"$out\" | grep -q trained; then exit 1; fi; out=$(\"$0\" eval --data \"$1\" --out \"$3\" --methods B-BIP,Foo 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 1 ] && echo \"$out\" | grep -q \"unknown method 'Foo'\""
           $<TARGET_FILE:bbip> ${_cli_out} ${CMAKE_CURRENT_SOURCE_DIR}/data/broken_dataset
           ${_eval}/bad_input)
-set_tests_properties(eval.rejects_bad_input PROPERTIES LABELS eval DEPENDS cli.synth_small)
+set_tests_properties(eval.rejects_bad_input PROPERTIES LABELS eval FIXTURES_REQUIRED small_dataset)
 # Command speeds of the reduced run's traces (switching and non-switching): the script runs, and
 # the demonstrated robot stays within the URDF's velocity limits (the simulator's promise; 1e-3
 # for the traces' 6 decimals).
@@ -199,7 +239,7 @@ add_test(NAME eval.command_speed
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/host_tools/scripts/command_speed.py
           ${_eval}/reduced_hug/out/traces ${_eval}/reduced_hug/out/traces/non_switching
           --max-peak truth=1.001)
-set_tests_properties(eval.command_speed PROPERTIES LABELS eval DEPENDS eval.reduced_hug)
+set_tests_properties(eval.command_speed PROPERTIES LABELS eval FIXTURES_REQUIRED reduced_hug)
 # The information floor of the reduced run's switching demos (their unswitched twins): it grows
 # with the marker deviation that counts as seen, and every method's MSE lies above it; the
 # table over time since the switch reads the eval's traces.
@@ -208,7 +248,7 @@ add_test(NAME eval.switch_bound
           --data ${_eval}/reduced_hug/ds --unswitched ${_eval}/reduced_hug/twins
           --eval ${_eval}/reduced_hug/out --json ${_eval}/reduced_hug/switch_bound.json --check
           --aligned)
-set_tests_properties(eval.switch_bound PROPERTIES LABELS eval DEPENDS eval.reduced_hug)
+set_tests_properties(eval.switch_bound PROPERTIES LABELS eval FIXTURES_REQUIRED reduced_hug)
 # The comparison over training seeds (seed_comparison.py): known answers on made-up runs (a
 # method above or below B-BIP on every demo, seeds that scatter, B-BIP over several filter
 # seeds, one person carrying the difference), and on the reduced run its difference is the one
@@ -216,11 +256,61 @@ set_tests_properties(eval.switch_bound PROPERTIES LABELS eval DEPENDS eval.reduc
 add_test(NAME eval.seed_comparison
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/eval/check_seed_comparison.py
           ${_eval}/reduced_hug/out)
-set_tests_properties(eval.seed_comparison PROPERTIES LABELS eval DEPENDS eval.reduced_hug)
+set_tests_properties(eval.seed_comparison PROPERTIES LABELS eval FIXTURES_REQUIRED reduced_hug)
 # --filter-seed reaches the firmware filter: seed 1 gives the reduced run's B-BIP rows byte for
 # byte (it is the default), seed 2 other ones. Both runs write to one --out, so the firmware
 # replay for the reduced model's dimensions is built once.
 add_test(NAME eval.filter_seed
   COMMAND sh -c "set -e; rm -rf \"$1/fs\"; for s in 2 1; do \"$0\" eval --data \"$1/ds\" --out \"$1/fs\" --methods B-BIP --filter-seed $s --no-figures > /dev/null; grep '^B-BIP,' \"$1/fs/per_demo.csv\" | sort > \"$1/fs_b$s.csv\"; done; grep '^B-BIP,' \"$1/out/per_demo.csv\" | sort | cmp - \"$1/fs_b1.csv\"; test -s \"$1/fs_b1.csv\"; if cmp -s \"$1/fs_b1.csv\" \"$1/fs_b2.csv\"; then exit 1; fi"
           $<TARGET_FILE:bbip> ${_eval}/reduced_hug)
-set_tests_properties(eval.filter_seed PROPERTIES LABELS eval DEPENDS eval.reduced_hug)
+set_tests_properties(eval.filter_seed PROPERTIES LABELS eval FIXTURES_REQUIRED reduced_hug)
+
+# Honesty (issue 18): checks that the suite and the docs say what is true, each one able to fail.
+# `ctest -L honesty` runs them. The gtest checks among them run again here under their own names
+# (each must run exactly one test, so a renamed test cannot match none).
+function(bbip_honesty_gtest name target filter)
+  add_test(NAME honesty.${name}
+    COMMAND ${BBIP_EXPECT_RUN} --match "^\\[  PASSED  \\] 1 test\\.$"
+            -- $<TARGET_FILE:${target}> --gtest_filter=${filter})
+  set_tests_properties(honesty.${name} PROPERTIES LABELS honesty)
+endfunction()
+bbip_honesty_gtest(fk_vs_kdl_committed_robot kinematics_test
+  Kinematics.MatchesKdlOnCommittedRobotRandomJoints)
+bbip_honesty_gtest(float_vs_double filter_test Runtime.DoublePrecisionInstantiationAgreesWithFloat)
+bbip_honesty_gtest(arms_two_cm_apart synth_test Synth.WithinJointLimitsAndArmsApart)
+bbip_honesty_gtest(truth_file_lists_glitches synth_test Synth.TruthFileListsEveryGlitchWhereItIs)
+bbip_honesty_gtest(outlier_rule_drops_glitches_only train_test Train.InjectedGlitchesAreDropped)
+if(NOT BBIP_SANITIZE)
+  bbip_honesty_gtest(alloc_counter_sees_every_allocator alloc_test
+    NoHeap.TheCounterSeesEveryAllocator)
+endif()
+# The headline result on the reduced evaluation: B-BIP's switching MSE at most 0.7 x BIP's (seed
+# 1 gives 0.378, the default set 0.462; synth seeds 1-6 of the reduced set 0.20-0.69,
+# docs/testing.md), with the report's bootstrap interval around the ratio.
+add_test(NAME honesty.switching_headline
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/eval/check_results.py
+          ${_eval}/reduced_hug/out --methods B-BIP,BIP --sets switching
+          --bbip-over-bip-max switching=0.7)
+set_tests_properties(honesty.switching_headline PROPERTIES LABELS "eval;honesty"
+  FIXTURES_REQUIRED reduced_hug)
+# Every test has a label, reads other tests' output only through a fixture, and checks exit
+# codes; and the check itself finds each of those problems in a made-up listing.
+add_test(NAME honesty.test_properties
+  COMMAND sh -c "\"$0\" \"$1\" && \"$2\" --rc 1 --match 'no.label: no label' --match 'depends.only: DEPENDS on makes.data without requiring its fixture' --match 'regex.only: PASS_REGULAR_EXPRESSION' --match \"needs.missing: fixture 'nobody' has no setup test\" --match '4 problems' -- \"$0\" \"$3\""
+          ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_test_properties.py ${CMAKE_BINARY_DIR}
+          ${BBIP_EXPECT_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/data/ctest_bad_properties.json)
+# scripts/test.sh fails on a skip that does not say why (scripts/check_skips.py over ctest's
+# JUnit file): an explained skip passes, a bare one and a disabled test fail.
+add_test(NAME honesty.skip_check
+  COMMAND sh -c "set -e; \"$1\" --rc 0 --match 'skipped: no original Baxter URDF' -- \"$0\" \"$2/explained.xml\"; \"$1\" --rc 1 --match 'unexplained skip: A.SkipsSilently' -- \"$0\" \"$2/unexplained.xml\"; \"$1\" --rc 1 --match 'unexplained skip: A.DISABLED_Off' -- \"$0\" \"$2/disabled.xml\""
+          ${PROJECT_SOURCE_DIR}/scripts/check_skips.py ${BBIP_EXPECT_RUN}
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/junit)
+set_tests_properties(honesty.test_properties honesty.skip_check PROPERTIES LABELS honesty)
+# The numbers the README and docs quote that are cheap to remeasure (scripts/doc_numbers.py):
+# the main job's printout, the golden replays, float vs double, FK vs KDL, instructions per
+# tick. In the release build only: the sanitizers change the instruction count.
+if(NOT BBIP_SANITIZE)
+  add_test(NAME honesty.doc_numbers
+    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/doc_numbers.py --build ${CMAKE_BINARY_DIR})
+  set_tests_properties(honesty.doc_numbers PROPERTIES LABELS honesty TIMEOUT 600)
+endif()

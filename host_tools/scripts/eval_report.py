@@ -9,7 +9,10 @@ Bonferroni correction. Every method is scored on the same demos, so the report a
 paired comparison with B-BIP: the mean over demos of (method - B-BIP) with its 95 % confidence
 interval (Student t on the per-demo differences), the paired t-test and the Wilcoxon signed-rank
 test (both Bonferroni-corrected), and the share of demos on which B-BIP's MSE is the lower. The
-interval says how large a difference the test set can resolve.
+interval says how large a difference the test set can resolve. B-BIP's MSE as a fraction of BIP's
+(the paper's headline, "at most half" on switching hugs) comes with a paired bootstrap interval:
+20,000 resamples of the demos with replacement (numpy's default_rng, seed 0), the ratio of the
+two means in each, its 2.5 and 97.5 percentiles, and the share of resamples at or below one half.
 
 Figures: fig6_switching.png (paper Fig. 6 analogue, one switching demo: observed hand heights and
 B-BIP's robot end-effector heights, the class probabilities as stacked areas, the observed
@@ -96,6 +99,17 @@ def paired_vs(b, x, corrections):
             "b_bip_lower_share": float(np.mean(d > 0))}
 
 
+def ratio_bootstrap(b, x, draws=20000, seed=0):
+    """mean(b) / mean(x) over the same demos, with its paired bootstrap 95 % interval and the
+    share of resamples at or below 0.5."""
+    b, x = np.asarray(b), np.asarray(x)
+    idx = np.random.default_rng(seed).integers(0, len(b), size=(draws, len(b)))
+    r = b[idx].mean(axis=1) / x[idx].mean(axis=1)
+    lo, hi = np.percentile(r, [2.5, 97.5])
+    return {"ratio": float(b.mean() / x.mean()), "bootstrap_ci95": [float(lo), float(hi)],
+            "share_at_or_below_half": float(np.mean(r <= 0.5)), "draws": draws, "seed": seed}
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--eval", required=True)
@@ -141,6 +155,8 @@ def main():
                 entry["paired_vs_B-BIP"] = {
                     m: paired_vs(b, samples[i], len(ms) - 1)
                     for i, m in enumerate(ms) if m != "B-BIP"}
+                if "BIP" in ms:
+                    entry["b_bip_over_bip"] = ratio_bootstrap(b, samples[ms.index("BIP")])
         sig[s] = entry
     results["significance"] = sig
     results["mse_by_tenth"] = by_tenth(tenths, methods)
@@ -186,6 +202,14 @@ def write_markdown(out, results, methods, names):
         if "welch_bonferroni_vs_B-BIP" in entry:
             lines.append(f"Welch t-test vs B-BIP (Bonferroni), {s}: " + ", ".join(
                 f"{k} {v:.2g}" for k, v in entry["welch_bonferroni_vs_B-BIP"].items()))
+            lines.append("")
+        if "b_bip_over_bip" in entry:
+            e = entry["b_bip_over_bip"]
+            lo, hi = e["bootstrap_ci95"]
+            lines.append(f"B-BIP's MSE over BIP's, {s}: {e['ratio']:.3f} (paired bootstrap 95 % "
+                         f"interval {lo:.3f}–{hi:.3f}, {e['draws']} draws, seed {e['seed']}; "
+                         f"{100 * e['share_at_or_below_half']:.0f} % of the draws at or below "
+                         "one half)")
             lines.append("")
         if "paired_vs_B-BIP" in entry:
             lines.append(f"Paired with B-BIP over the same demos, {s}: method − B-BIP, mean and "

@@ -8,7 +8,10 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "bbip/blended_filter.hpp"
@@ -32,12 +35,27 @@ const std::vector<std::uint8_t>& paper_blob();
 
 namespace {
 
+// Set when a benchmark cannot run; main() then exits 1 (Google Benchmark's own main returns 0
+// after SkipWithError, so a smoke run would pass on a blob that does not verify).
+bool g_failed = false;
+
+// BBIP_BENCH_CORRUPT_BLOB=1 flips one byte in the middle of the blob before init: the positive
+// control that this binary fails on a blob that does not verify (test bench.tick_corrupt_blob).
+std::vector<std::uint8_t> blob_copy(const std::uint8_t* blob, std::size_t size) {
+  std::vector<std::uint8_t> copy(blob, blob + size);
+  const char* corrupt = std::getenv("BBIP_BENCH_CORRUPT_BLOB");
+  if (corrupt != nullptr && std::string(corrupt) == "1") copy[size / 2] ^= 0xFFu;
+  return copy;
+}
+
 template <typename Dims>
-void BM_Tick(benchmark::State& state, const std::uint8_t* blob, std::size_t size) {
+void BM_Tick(benchmark::State& state, const std::uint8_t* blob_bytes, std::size_t size) {
   using Filter = bbip::fw::BlendedFilter<Dims, float>;
   auto f = std::make_unique<Filter>();
-  if (f->init(blob, size, {}) != bbip::blob::Status::kOk) {
+  const std::vector<std::uint8_t> blob = blob_copy(blob_bytes, size);
+  if (f->init(blob.data(), blob.size(), {}) != bbip::blob::Status::kOk) {
     state.SkipWithError("blob does not verify");
+    g_failed = true;
     return;
   }
   float y[Dims::kObserved] = {0.7f, 0.0f, 0.85f, 0.55f, -0.2f, 0.3f, 0.55f, 0.2f, 0.3f};
@@ -75,4 +93,15 @@ BENCHMARK(BM_TickPaperScale)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
+  const std::size_t ran = benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  if (g_failed || ran == 0) {
+    std::fprintf(stderr, "tick_benchmark: %s\n",
+                 g_failed ? "a benchmark could not run (see its error)" : "no benchmark ran");
+    return 1;
+  }
+  return 0;
+}

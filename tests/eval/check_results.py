@@ -19,6 +19,9 @@ def main():
     ap.add_argument("--sets", required=True)
     ap.add_argument("--figures", default="")
     ap.add_argument("--bbip-beats-bip", default="", help="a set where B-BIP's MSE must be lower")
+    ap.add_argument("--bbip-over-bip-max", default="", metavar="SET=RATIO",
+                    help="B-BIP's MSE on SET (non_switching or switching) must be at most RATIO "
+                         "times BIP's, and the report's bootstrap interval must hold the ratio")
     ap.add_argument("--command-speed", action="store_true",
                     help="results.json reports commanded joint speeds for every method, and the "
                          "demonstrated robot's stay within the URDF limits")
@@ -69,6 +72,21 @@ def main():
         b, p = r["methods"]["B-BIP"][s]["mse"], r["methods"]["BIP"][s]["mse"]
         if not b < p:
             errors.append(f"{s}: B-BIP {b} is not below BIP {p}")
+    if a.bbip_over_bip_max:
+        s, limit = a.bbip_over_bip_max.split("=")
+        b, p = r["methods"]["B-BIP"][s]["mse"], r["methods"]["BIP"][s]["mse"]
+        e = r.get("significance", {}).get(s, {}).get("b_bip_over_bip")
+        print(f"{s}: B-BIP {b:.5f}, BIP {p:.5f}: ratio {b / p:.3f} (at most {limit} required)")
+        if not b <= float(limit) * p:
+            errors.append(f"{s}: B-BIP's MSE {b:.5f} is {b / p:.3f} x BIP's {p:.5f}, "
+                          f"above {limit}")
+        if e is None:
+            errors.append(f"significance/{s}: no b_bip_over_bip ratio")
+        elif not (abs(e["ratio"] - b / p) <= 1e-9 and
+                  e["bootstrap_ci95"][0] <= e["ratio"] <= e["bootstrap_ci95"][1]):
+            errors.append(f"significance/{s}: b_bip_over_bip {e} (ratio of the means {b / p})")
+        elif f"B-BIP's MSE over BIP's, {s}:" not in open(os.path.join(a.out, "results.md")).read():
+            errors.append(f"results.md does not give B-BIP's MSE over BIP's on {s}")
     if a.command_speed:
         for key, demos in (("command_speed", "switching"),
                            ("command_speed_non_switching", "non-switching")):

@@ -1,8 +1,11 @@
-// Proof of "no heap after init": strong replacements of malloc/calloc/realloc and every
-// operator new in this test binary count allocations (DESIGN.md section 5: --wrap=malloc misses
-// libstdc++'s own calls in a dynamic link; EIGEN_RUNTIME_NO_MALLOC is silent under NDEBUG).
+// Proof of "no heap after init": strong replacements of every C allocator (malloc, calloc,
+// realloc, aligned_alloc, posix_memalign, memalign, valloc, pvalloc) and every operator new
+// (plain, array, nothrow, aligned) in this test binary count allocations (DESIGN.md section 5:
+// --wrap=malloc misses libstdc++'s own calls in a dynamic link; EIGEN_RUNTIME_NO_MALLOC is silent
+// under NDEBUG).
 #include <dlfcn.h>
 #include <gtest/gtest.h>
+#include <malloc.h>
 
 #include <atomic>
 #include <cstdlib>
@@ -11,6 +14,9 @@
 
 #include "bbip/blended_filter.hpp"
 #include "bbip/model/hug_default/model_dims.hpp"
+
+// This file replaces the allocators and calls each of them: manual memory management is its point.
+// NOLINTBEGIN(cppcoreguidelines-no-malloc,cppcoreguidelines-owning-memory)
 
 namespace {
 std::atomic<bool> g_counting{false};
@@ -22,6 +28,13 @@ void note() {
 using MallocFn = void* (*)(std::size_t);
 using CallocFn = void* (*)(std::size_t, std::size_t);
 using ReallocFn = void* (*)(void*, std::size_t);
+using AlignedFn = void* (*)(std::size_t, std::size_t);
+using PosixMemalignFn = int (*)(void**, std::size_t, std::size_t);
+using PageFn = void* (*)(std::size_t);
+template <typename Fn>
+Fn next_definition(const char* name) {
+  return reinterpret_cast<Fn>(dlsym(RTLD_NEXT, name));
+}
 }  // namespace
 
 void* real_malloc(std::size_t n) {
@@ -52,6 +65,63 @@ extern "C" void* realloc(void* p, std::size_t n) {
   static ReallocFn real = reinterpret_cast<ReallocFn>(dlsym(RTLD_NEXT, "realloc"));
   note();
   return real(p, n);
+}
+extern "C" void* aligned_alloc(std::size_t alignment, std::size_t n) {
+  static const auto real = next_definition<AlignedFn>("aligned_alloc");
+  note();
+  return real(alignment, n);
+}
+extern "C" int posix_memalign(void** p, std::size_t alignment, std::size_t n) {
+  static const auto real = next_definition<PosixMemalignFn>("posix_memalign");
+  note();
+  return real(p, alignment, n);
+}
+extern "C" void* memalign(std::size_t alignment, std::size_t n) {
+  static const auto real = next_definition<AlignedFn>("memalign");
+  note();
+  return real(alignment, n);
+}
+extern "C" void* valloc(std::size_t n) {
+  static const auto real = next_definition<PageFn>("valloc");
+  note();
+  return real(n);
+}
+extern "C" void* pvalloc(std::size_t n) {
+  static const auto real = next_definition<PageFn>("pvalloc");
+  note();
+  return real(n);
+}
+void* aligned_new(std::size_t n, std::align_val_t a) noexcept {
+  static const auto real = next_definition<AlignedFn>("aligned_alloc");
+  note();
+  const auto align = static_cast<std::size_t>(a);
+  // aligned_alloc wants a size that is a multiple of the alignment.
+  return real(align, ((n == 0 ? 1 : n) + align - 1) / align * align);
+}
+void* operator new(std::size_t n, std::align_val_t a) {
+  if (void* p = aligned_new(n, a)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n, std::align_val_t a) {
+  return operator new(n, a);
+}
+void* operator new(std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
+  return aligned_new(n, a);
+}
+void* operator new[](std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
+  return aligned_new(n, a);
+}
+void operator delete(void* p, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
+  std::free(p);
 }
 void* operator new(std::size_t n) {
   note();
@@ -92,16 +162,56 @@ Filter g_filter;
 int* volatile g_sink_new = nullptr;
 void* volatile g_sink_malloc = nullptr;
 
-TEST(NoHeap, TheCounterSeesAllocations) {
+struct alignas(64) OverAligned {
+  float v[16];
+};
+OverAligned* volatile g_sink_aligned = nullptr;
+OverAligned* volatile g_sink_aligned_array = nullptr;
+
+// Each allocator once, counted one by one: a replacement that is not linked in (or an allocator
+// that bypasses them) leaves its count at 0.
+TEST(NoHeap, TheCounterSeesEveryAllocator) {
   // Through volatile sinks, so the compiler cannot elide the pairs.
-  g_allocations = 0;
-  g_counting = true;
-  g_sink_new = new int(3);
-  g_sink_malloc = std::malloc(10);
-  g_counting = false;
+  const auto counted = [](auto&& allocate) {
+    g_allocations = 0;
+    g_counting = true;
+    allocate();
+    g_counting = false;
+    return g_allocations.load();
+  };
+  EXPECT_EQ(counted([] { g_sink_new = new int(3); }), 1) << "operator new";
   delete g_sink_new;
+  EXPECT_EQ(counted([] { g_sink_new = new int[4]; }), 1) << "operator new[]";
+  delete[] g_sink_new;
+  EXPECT_EQ(counted([] { g_sink_new = new (std::nothrow) int(3); }), 1) << "nothrow new";
+  delete g_sink_new;
+  EXPECT_EQ(counted([] { g_sink_aligned = new OverAligned(); }), 1) << "aligned operator new";
+  delete g_sink_aligned;
+  EXPECT_EQ(counted([] { g_sink_aligned_array = new OverAligned[3]; }), 1) << "aligned new[]";
+  delete[] g_sink_aligned_array;
+  EXPECT_EQ(counted([] { g_sink_aligned = new (std::nothrow) OverAligned(); }), 1)
+      << "aligned nothrow new";
+  delete g_sink_aligned;
+  EXPECT_EQ(counted([] { g_sink_malloc = std::malloc(10); }), 1) << "malloc";
   std::free(g_sink_malloc);
-  EXPECT_EQ(g_allocations.load(), 2);
+  EXPECT_EQ(counted([] { g_sink_malloc = std::calloc(2, 10); }), 1) << "calloc";
+  EXPECT_EQ(counted([] { g_sink_malloc = std::realloc(g_sink_malloc, 100); }), 1) << "realloc";
+  std::free(g_sink_malloc);
+  EXPECT_EQ(counted([] { g_sink_malloc = std::aligned_alloc(64, 128); }), 1) << "aligned_alloc";
+  std::free(g_sink_malloc);
+  EXPECT_EQ(counted([] {
+              void* p = nullptr;
+              if (posix_memalign(&p, 64, 100) == 0) g_sink_malloc = p;
+            }),
+            1)
+      << "posix_memalign";
+  std::free(g_sink_malloc);
+  EXPECT_EQ(counted([] { g_sink_malloc = memalign(64, 100); }), 1) << "memalign";
+  std::free(g_sink_malloc);
+  EXPECT_EQ(counted([] { g_sink_malloc = valloc(100); }), 1) << "valloc";
+  std::free(g_sink_malloc);
+  EXPECT_EQ(counted([] { g_sink_malloc = pvalloc(100); }), 1) << "pvalloc";
+  std::free(g_sink_malloc);
 }
 
 TEST(NoHeap, TenThousandTicksAfterInitAllocateNothing) {
@@ -129,3 +239,4 @@ TEST(NoHeap, TenThousandTicksAfterInitAllocateNothing) {
 }
 
 }  // namespace
+// NOLINTEND(cppcoreguidelines-no-malloc,cppcoreguidelines-owning-memory)
