@@ -14,6 +14,18 @@ option(BBIP_BUILD_HOST_TOOLS "Build the bbip host command" ON)
 option(BBIP_BUILD_TESTS "Build the tests" ON)
 option(BBIP_SANITIZE "This build is instrumented with sanitizers (set by the asan preset)" OFF)
 option(BBIP_DETERMINISTIC "Bit-exact floating point across targets (no FMA contraction, no Eigen SIMD)" ON)
+# Code generation runs on the build machine. A native build makes its own bbip-codegen; a cross
+# build (or any build given one) runs this host-built one instead.
+set(BBIP_CODEGEN "" CACHE FILEPATH "bbip-codegen built for the build machine (required when cross-compiling)")
+if(CMAKE_CROSSCOMPILING AND NOT BBIP_CODEGEN)
+  message(FATAL_ERROR "cross-compiling needs a host-built code generator: configure with "
+                      "-DBBIP_CODEGEN=<build machine's build>/bin/bbip-codegen")
+endif()
+if(BBIP_CODEGEN)
+  set(BBIP_BUILD_CODEGEN OFF)
+else()
+  set(BBIP_BUILD_CODEGEN ON)
+endif()
 
 include(cmake/BbipCompileOptions.cmake)
 
@@ -25,7 +37,8 @@ add_subdirectory(firmware)
 if(BBIP_BUILD_HOST_TOOLS)
   add_subdirectory(host_tools)
 endif()
-if(BBIP_BUILD_TESTS AND BBIP_BUILD_HOST_TOOLS)
+# Without the host tools, the tests that need none: the firmware's own (tests/CMakeLists.txt).
+if(BBIP_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()

@@ -1,9 +1,13 @@
 # Code generation: blob -> model_dims.hpp + model_data.cpp (`bbip codegen`, and the build-time
 # tool `bbip-codegen`), and bbip_add_model() that wires a model into a firmware target.
-if(BBIP_BUILD_HOST_TOOLS)
+# The library goes with the host tools (`bbip codegen`) and with a code generator built here; a
+# build given BBIP_CODEGEN (a cross build) runs that one (BbipModel.cmake).
+if(BBIP_BUILD_HOST_TOOLS OR BBIP_BUILD_CODEGEN)
   add_library(bbip_codegen STATIC src/codegen.cpp)
   target_include_directories(bbip_codegen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_link_libraries(bbip_codegen PUBLIC bbip_blob_writer PRIVATE bbip_warnings)
+endif()
+if(BBIP_BUILD_CODEGEN)
   add_executable(bbip-codegen src/main.cpp)
   target_link_libraries(bbip-codegen PRIVATE bbip_codegen bbip_warnings)
 endif()

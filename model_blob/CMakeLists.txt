@@ -4,7 +4,8 @@ add_library(bbip_blob_verify STATIC src/verify.cpp)
 target_include_directories(bbip_blob_verify PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(bbip_blob_verify PRIVATE bbip_warnings bbip_firmware_flags bbip_fp_policy)
 
-if(BBIP_BUILD_HOST_TOOLS)
+# The writer: host tools, and the build machine's code generator.
+if(BBIP_BUILD_HOST_TOOLS OR BBIP_BUILD_CODEGEN)
   add_library(bbip_blob_writer STATIC src/writer.cpp)
   target_link_libraries(bbip_blob_writer PUBLIC bbip_blob_verify PRIVATE bbip_warnings)
 endif()

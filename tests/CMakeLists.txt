@@ -1,6 +1,54 @@
 find_package(GTest REQUIRED)
-find_package(orocos_kdl REQUIRED)
 include(GoogleTest)
+
+# Tests that read another test's output name it as a ctest fixture (FIXTURES_SETUP /
+# FIXTURES_REQUIRED), never by DEPENDS alone: `ctest -L <label>` and `ctest -R <name>` then run
+# the setup first in a fresh build folder, and every setup removes its old output before writing
+# (test honesty.test_properties checks both). Command-line checks go through
+# tools/expect_run.sh, which checks the exit code and the output together.
+set(BBIP_EXPECT_RUN ${CMAKE_CURRENT_SOURCE_DIR}/tools/expect_run.sh)
+
+# The firmware's own tests, which need no host tools: they run in a firmware-only build too
+# (-DBBIP_BUILD_HOST_TOOLS=OFF, test architecture.firmware_only_build).
+add_executable(detmath_test firmware/detmath_test.cpp)
+target_link_libraries(detmath_test PRIVATE bbip_firmware bbip_warnings GTest::gtest_main)
+gtest_discover_tests(detmath_test PROPERTIES LABELS kinematics DISCOVERY_TIMEOUT 60)
+# The no-heap proof replaces malloc and operator new; sanitizers bring their own allocator, so it
+# runs in the plain presets (release, debug), which is what ships.
+if(NOT BBIP_SANITIZE)
+  add_executable(alloc_test runtime/alloc_test.cpp)
+  target_link_libraries(alloc_test PRIVATE bbip_firmware bbip_model_hug_default bbip_warnings GTest::gtest_main ${CMAKE_DL_LIBS})
+  # operator delete frees what our operator new took from the real malloc: not a mismatch.
+  target_compile_options(alloc_test PRIVATE -Wno-mismatched-new-delete)
+  gtest_discover_tests(alloc_test PROPERTIES LABELS runtime DISCOVERY_TIMEOUT 60)
+endif()
+
+# The firmware library must not reference any allocator: nm over the default firmware filter,
+# the verifier and the model data (DESIGN.md section 5).
+add_test(NAME firmware.no_allocator_symbols
+  COMMAND sh -c "\"$0\" \"$1\" \"$2\" \"$3\" && nm -C \"$1\" | grep -q 'default_filter_tick'"
+          ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_no_allocators.sh
+          $<TARGET_FILE:bbip_firmware_default> $<TARGET_FILE:bbip_blob_verify> $<TARGET_FILE:bbip_model_hug_default>)
+set_tests_properties(firmware.no_allocator_symbols PROPERTIES LABELS runtime)
+# Its positive control: a library that calls every allocator is refused, each one named.
+add_library(bbip_allocating_control STATIC tools/allocating.cpp)
+target_link_libraries(bbip_allocating_control PRIVATE bbip_warnings)
+add_test(NAME firmware.no_allocator_symbols_control
+  COMMAND ${BBIP_EXPECT_RUN} --rc 1 --match " U malloc" --match " U calloc" --match " U realloc"
+          --match " U free" --match " U aligned_alloc" --match " U posix_memalign"
+          --match " U memalign" --match " U valloc" --match " U pvalloc"
+          --match " U operator new\\(unsigned long\\)$"
+          --match " U operator new\\(unsigned long, std::align_val_t\\)"
+          --match " U __cxa_throw" --match " U __cxa_allocate_exception"
+          -- ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_no_allocators.sh
+          $<TARGET_FILE:bbip_allocating_control>)
+set_tests_properties(firmware.no_allocator_symbols_control PROPERTIES LABELS "runtime;honesty")
+
+if(NOT BBIP_BUILD_HOST_TOOLS)
+  return()
+endif()
+
+find_package(orocos_kdl REQUIRED)
 
 # bbip_add_gtest(<name> LABELS <labels...> SOURCES <files...> [LIBS <libs...>])
 function(bbip_add_gtest name)
@@ -13,19 +61,11 @@ function(bbip_add_gtest name)
   gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
 endfunction()
 
-bbip_add_gtest(detmath_test LABELS kinematics SOURCES firmware/detmath_test.cpp)
 bbip_add_gtest(kinematics_test LABELS kinematics SOURCES host/kinematics_test.cpp)
 target_include_directories(kinematics_test SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(kinematics_test PRIVATE ${orocos_kdl_LIBRARIES})
 bbip_add_gtest(dataset_test LABELS dataset SOURCES host/dataset_test.cpp)
 bbip_add_gtest(synth_test LABELS synth SOURCES host/synth_test.cpp)
-
-# Tests that read another test's output name it as a ctest fixture (FIXTURES_SETUP /
-# FIXTURES_REQUIRED), never by DEPENDS alone: `ctest -L <label>` and `ctest -R <name>` then run
-# the setup first in a fresh build folder, and every setup removes its old output before writing
-# (test honesty.test_properties checks both). Command-line checks go through
-# tools/expect_run.sh, which checks the exit code and the output together.
-set(BBIP_EXPECT_RUN ${CMAKE_CURRENT_SOURCE_DIR}/tools/expect_run.sh)
 
 # The command line end to end: a small simulated dataset, read back through `bbip data`.
 set(_cli_out ${CMAKE_CURRENT_BINARY_DIR}/cli_dataset)
@@ -91,15 +131,6 @@ set_tests_properties(cli.train_small cli.inspect_good cli.inspect_corrupt PROPER
 
 # Runtime, codegen and replay (issue 4).
 bbip_add_gtest(filter_test LABELS runtime SOURCES runtime/filter_test.cpp LIBS bbip_model_hug_default bbip_model_hug_default_bip)
-# The no-heap proof replaces malloc and operator new; sanitizers bring their own allocator, so it
-# runs in the plain presets (release, debug), which is what ships.
-if(NOT BBIP_SANITIZE)
-  add_executable(alloc_test runtime/alloc_test.cpp)
-  target_link_libraries(alloc_test PRIVATE bbip_firmware bbip_model_hug_default bbip_warnings GTest::gtest_main ${CMAKE_DL_LIBS})
-  # operator delete frees what our operator new took from the real malloc: not a mismatch.
-  target_compile_options(alloc_test PRIVATE -Wno-mismatched-new-delete)
-  gtest_discover_tests(alloc_test PROPERTIES LABELS runtime DISCOVERY_TIMEOUT 60)
-endif()
 
 # Benchmarks (built, not run by ctest: speed targets belong in benchmarks you rerun).
 find_package(benchmark REQUIRED)
@@ -185,26 +216,6 @@ set_tests_properties(cli.replay_unknown_dims cli.replay_symlinked_demos golden.s
   models.default_blobs_reproduce cli.codegen
   PROPERTIES LABELS runtime)
 
-# The firmware library must not reference any allocator: nm over the default firmware filter,
-# the verifier and the model data (DESIGN.md section 5).
-add_test(NAME firmware.no_allocator_symbols
-  COMMAND sh -c "\"$0\" \"$1\" \"$2\" \"$3\" && nm -C \"$1\" | grep -q 'default_filter_tick'"
-          ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_no_allocators.sh
-          $<TARGET_FILE:bbip_firmware_default> $<TARGET_FILE:bbip_blob_verify> $<TARGET_FILE:bbip_model_hug_default>)
-set_tests_properties(firmware.no_allocator_symbols PROPERTIES LABELS runtime)
-# Its positive control: a library that calls every allocator is refused, each one named.
-add_library(bbip_allocating_control STATIC tools/allocating.cpp)
-target_link_libraries(bbip_allocating_control PRIVATE bbip_warnings)
-add_test(NAME firmware.no_allocator_symbols_control
-  COMMAND ${BBIP_EXPECT_RUN} --rc 1 --match " U malloc" --match " U calloc" --match " U realloc"
-          --match " U free" --match " U aligned_alloc" --match " U posix_memalign"
-          --match " U memalign" --match " U valloc" --match " U pvalloc"
-          --match " U operator new\\(unsigned long\\)$"
-          --match " U operator new\\(unsigned long, std::align_val_t\\)"
-          --match " U __cxa_throw" --match " U __cxa_allocate_exception"
-          -- ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_no_allocators.sh
-          $<TARGET_FILE:bbip_allocating_control>)
-set_tests_properties(firmware.no_allocator_symbols_control PROPERTIES LABELS "runtime;honesty")
 
 # Evaluation (issue 5): the ProMP baseline, replay files, and `bbip eval` end to end on small
 # datasets. Both end-to-end runs train models whose dimensions are not compiled into bbip, so the
@@ -313,4 +324,17 @@ if(NOT BBIP_SANITIZE)
   add_test(NAME honesty.doc_numbers
     COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/doc_numbers.py --build ${CMAKE_BINARY_DIR})
   set_tests_properties(honesty.doc_numbers PROPERTIES LABELS honesty TIMEOUT 600)
+endif()
+
+# Architecture (issue 19). A firmware-only build stands alone: -DBBIP_BUILD_HOST_TOOLS=OFF
+# configures and builds the firmware, the default model's image and the firmware's tests, and
+# runs those; code generation runs this build's bbip-codegen by path (BBIP_CODEGEN), as a cross
+# build will, so the firmware-only build compiles no code generator and no host tool.
+if(NOT BBIP_SANITIZE)
+  add_test(NAME architecture.firmware_only_build
+    COMMAND sh -c "set -e; rm -rf \"$1\"; cmake -S \"$0\" -B \"$1\" -G Ninja -DCMAKE_BUILD_TYPE=Release \"-DCMAKE_CXX_COMPILER=$3\" -DBBIP_BUILD_HOST_TOOLS=OFF \"-DBBIP_CODEGEN=$2\" > \"$1.log\" 2>&1 || { cat \"$1.log\"; exit 1; }; cmake --build \"$1\" >> \"$1.log\" 2>&1 || { cat \"$1.log\"; exit 1; }; test -f \"$1/firmware/libbbip_firmware_default.a\"; for t in bbip bbip-codegen; do if [ -e \"$1/bin/$t\" ]; then echo \"the firmware-only build made $t\"; exit 1; fi; done; ctest --test-dir \"$1\" --output-on-failure"
+            ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/firmware_only
+            $<TARGET_FILE:bbip-codegen> ${CMAKE_CXX_COMPILER})
+  set_tests_properties(architecture.firmware_only_build PROPERTIES LABELS architecture
+    TIMEOUT 900)
 endif()
