@@ -195,7 +195,7 @@ int run_inspect(const std::string& path) {
   std::printf("  classes:");
   for (std::uint32_t c = 0; c < view.dims.classes; ++c) {
     std::printf(" %s (%u members, prior %.3f)", view.class_names.at(c), view.members_per_class[c],
-                static_cast<double>(view.priors(c, 0)));
+                static_cast<double>(view.priors(c, bbip::blob::prior::kClass)));
   }
   std::printf("\n  observed:");
   for (std::uint32_t i = 0; i < view.dims.observed; ++i)

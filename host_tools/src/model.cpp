@@ -88,9 +88,9 @@ std::vector<std::uint8_t> TrainedModel::to_blob() const {
               static_cast<std::uint32_t>(ensembles[c].rows()),
               static_cast<std::uint32_t>(ensembles[c].cols()), to_f32(ensembles[c]));
   }
-  Eigen::MatrixXd priors(d.classes, 5);
-  priors << class_priors, phase_priors;
-  w.add_f32(t::kPriors, 0, d.classes, 5, to_f32(priors));
+  Eigen::MatrixXd priors(d.classes, blob::prior::kColumns);
+  priors << class_priors, phase_priors;  // column kClass, then kPhaseMean .. kVelocityVariance
+  w.add_f32(t::kPriors, 0, d.classes, blob::prior::kColumns, to_f32(priors));
   w.add_f32(t::kMeasurementNoise, 0, d.observed, d.observed, to_f32(measurement_noise));
   w.add_f32(t::kProcessNoise, 0, 2, 2, to_f32(process_noise));
   w.add_f32(t::kLdaMean, 0, 1, d.observed, to_f32(lda.mean.transpose()));
@@ -117,8 +117,8 @@ TrainedModel TrainedModel::from_view(const blob::ModelView& v) {
   for (std::uint32_t c = 0; c < v.dims.classes; ++c)
     m.ensembles.push_back(from_view_f32(v.ensemble[c]));
   const Eigen::MatrixXd priors = from_view_f32(v.priors);
-  m.class_priors = priors.col(0);
-  m.phase_priors = priors.rightCols(4);
+  m.class_priors = priors.col(blob::prior::kClass);
+  m.phase_priors = priors.rightCols(blob::prior::kColumns - blob::prior::kPhaseMean);
   m.measurement_noise = from_view_f32(v.measurement_noise);
   m.process_noise = from_view_f32(v.process_noise);
   m.lda.mean = from_view_f32(v.lda_mean).row(0).transpose();

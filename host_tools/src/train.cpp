@@ -342,7 +342,7 @@ TrainedModel train(const Dataset& data, const Config& config, const TrainOptions
   for (const auto& v : members)
     total_demos += static_cast<double>(v.size());
   std::mt19937_64 phase_rng(class_seed(ts.split_seed, "phase", 2));
-  const int S = static_cast<int>(2 + D * B);
+  const int S = blob::state::size(static_cast<int>(D), static_cast<int>(B));
   for (Eigen::Index c = 0; c < C; ++c) {
     auto& list = members[static_cast<std::size_t>(c)];
     auto& w = weights[static_cast<std::size_t>(c)];
@@ -372,9 +372,9 @@ TrainedModel train(const Dataset& data, const Config& config, const TrainOptions
       const double u2 = static_cast<double>(phase_rng() >> 11) * 0x1.0p-53;
       const double z = std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
       const auto row = static_cast<Eigen::Index>(r);
-      ens(row, 0) = z * std::sqrt(ts.phase_prior_variance);
-      ens(row, 1) = vel(static_cast<Eigen::Index>(idx[r]));
-      ens.row(row).tail(S - 2) = w[idx[r]].transpose();
+      ens(row, blob::state::kPhase) = z * std::sqrt(ts.phase_prior_variance);
+      ens(row, blob::state::kPhaseVelocity) = vel(static_cast<Eigen::Index>(idx[r]));
+      ens.row(row).tail(S - blob::state::kWeights) = w[idx[r]].transpose();
     }
     m.ensembles.push_back(ens);
   }

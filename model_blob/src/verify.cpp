@@ -352,7 +352,7 @@ Status verify(const std::uint8_t* data, std::size_t size, const Expected* expect
   const struct {
     std::uint32_t t, rows, cols;
   } shapes[] = {
-      {tag::kBasis, 1, d.basis + 1},    {tag::kPriors, nclasses, 5},
+      {tag::kBasis, 1, d.basis + 1},    {tag::kPriors, nclasses, prior::kColumns},
       {tag::kMeasurementNoise, Do, Do}, {tag::kProcessNoise, 2, 2},
       {tag::kLdaMean, 1, Do},           {tag::kLdaProjection, Do, k},
       {tag::kLdaCoef, nclasses, k},     {tag::kLdaIntercept, 1, nclasses},
@@ -431,14 +431,16 @@ Status verify(const std::uint8_t* data, std::size_t size, const Expected* expect
 
   if (!(v.basis[d.basis] > 0.0f)) return fail(Status::kInvalidValue, diag, tag::kBasis);
   for (std::uint32_t c = 0; c < nclasses; ++c) {
-    if (v.priors(c, 2) < 0.0f || v.priors(c, 4) < 0.0f) {
+    if (v.priors(c, prior::kPhaseVariance) < 0.0f || v.priors(c, prior::kVelocityVariance) < 0.0f) {
       return fail(Status::kInvalidValue, diag, tag::kPriors, c);
     }
   }
   float psum = 0.0f;
   for (std::uint32_t c = 0; c < nclasses; ++c) {
-    if (v.priors(c, 0) < 0.0f) return fail(Status::kPriorsNotNormalised, diag, tag::kPriors);
-    psum += v.priors(c, 0);
+    if (v.priors(c, prior::kClass) < 0.0f) {
+      return fail(Status::kPriorsNotNormalised, diag, tag::kPriors);
+    }
+    psum += v.priors(c, prior::kClass);
   }
   if (psum < 1.0f - 1e-5f || psum > 1.0f + 1e-5f) {
     return fail(Status::kPriorsNotNormalised, diag, tag::kPriors);

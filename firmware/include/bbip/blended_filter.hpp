@@ -51,7 +51,12 @@ struct FilterLayout {
   static constexpr int kB = Dims::kBasis;
   static constexpr int kK = Dims::kLdaRank;
   static constexpr int kD = kDo + kDc;
-  static constexpr int kS = 2 + kD * kB;
+  static constexpr int kS = blob::state::size(kD, kB);
+  // A member's state (model_blob/include/bbip/blob/format.hpp, namespace state).
+  static constexpr int kPhase = blob::state::kPhase;
+  static constexpr int kVelocity = blob::state::kPhaseVelocity;
+  static constexpr int kObservedWeights = blob::state::weight(0, 0, kB);
+  static constexpr int kControlledWeights = blob::state::weight(kDo, 0, kB);
   static constexpr int members() {
     int n = 0;
     for (int c = 0; c < kC; ++c)
@@ -159,6 +164,9 @@ class BlendedFilter {
  public:
   using L = FilterLayout<Dims>;
   static constexpr int kC = L::kC, kDo = L::kDo, kDc = L::kDc, kB = L::kB, kK = L::kK;
+  static constexpr int kPhase = L::kPhase, kVelocity = L::kVelocity;
+  static constexpr int kObservedWeights = L::kObservedWeights;
+  static constexpr int kControlledWeights = L::kControlledWeights;
   static constexpr int kD = L::kD, kS = L::kS, kE = L::kE, kEmax = L::kEmax;
   static constexpr int kPairs = kC * (kC - 1) / 2;  // class pairs, for the blend hypotheses
   using Output = FilterOutput<Dims, Scalar>;
@@ -209,12 +217,14 @@ class BlendedFilter {
             view_.lda_coef(static_cast<std::uint32_t>(c), static_cast<std::uint32_t>(k)));
       }
       lda_b0_[c] = static_cast<Scalar>(view_.lda_intercept[static_cast<std::uint32_t>(c)]);
-      prior_[c] = static_cast<Scalar>(view_.priors(static_cast<std::uint32_t>(c), 0));
+      prior_[c] =
+          static_cast<Scalar>(view_.priors(static_cast<std::uint32_t>(c), blob::prior::kClass));
       // A zero prior (allowed by the verifier) rules the class out: a huge negative log, not -inf.
       log_prior_[c] = prior_[c] > Scalar(0) ? detmath::log(prior_[c]) : Scalar(-1e30);
       // A hug only moves forward, and not much faster than the fastest demos: the phase
       // velocity is kept in [0, 3 x the class's mean demo velocity] after every update.
-      vmax_[c] = Scalar(3) * static_cast<Scalar>(view_.priors(static_cast<std::uint32_t>(c), 3));
+      vmax_[c] = Scalar(3) * static_cast<Scalar>(view_.priors(static_cast<std::uint32_t>(c),
+                                                              blob::prior::kVelocityMean));
     }
     // Q = q [[1/4, 1/2], [1/2, 1]] is rank one: noise = sqrt(q) z (1/2, 1).
     q_sqrt_ = detmath::sqrt(static_cast<Scalar>(view_.process_noise(1, 1)));
@@ -413,9 +423,9 @@ class BlendedFilter {
     for (int j = 0; j < kE; ++j) {
       Scalar* x = X_[j];
       const Scalar z = q_sqrt_ * rng_.template normal<Scalar>();
-      Scalar phase = x[0] + x[1] + Scalar(0.5) * z;
-      x[1] = x[1] + z;
-      x[0] = clamp(phase, Scalar(0), Scalar(1));
+      Scalar phase = x[kPhase] + x[kVelocity] + Scalar(0.5) * z;
+      x[kVelocity] = x[kVelocity] + z;
+      x[kPhase] = clamp(phase, Scalar(0), Scalar(1));
     }
   }
 
@@ -607,9 +617,9 @@ class BlendedFilter {
     for (int j = 0; j < n; ++j) {
       const Scalar* x = X_[off + j];
       Scalar phi[kB];
-      basis(x[0], phi);
+      basis(x[kPhase], phi);
       for (int o = 0; o < kDo; ++o) {
-        const Scalar* w = x + 2 + o * kB;
+        const Scalar* w = x + blob::state::weight(o, 0, kB);
         Scalar acc = Scalar(0);
         for (int b = 0; b < kB; ++b)
           acc += phi[b] * w[b];
@@ -638,7 +648,7 @@ class BlendedFilter {
   // observations are linear in the basis values, so this is the demo extrapolated.
   void ahead_basis(const Scalar* x, const Scalar (&phi)[kB], Scalar (&out)[kB]) const {
     Scalar past[kB];
-    basis(clamp(x[0] - ahead_span_ * x[1], Scalar(0), Scalar(1)), past);
+    basis(clamp(x[kPhase] - ahead_span_ * x[kVelocity], Scalar(0), Scalar(1)), past);
     for (int b = 0; b < kB; ++b)
       out[b] = (Scalar(1) + ahead_gain_) * phi[b] - ahead_gain_ * past[b];
   }
@@ -648,7 +658,8 @@ class BlendedFilter {
   static void demo_observation(const blob::ArrayView<float>& prior, int j, const Scalar (&phi)[kB],
                                Scalar* row, Scalar* sum) {
     float w0[kDo * kB];
-    prior.copy_row(static_cast<std::uint32_t>(j), 2u, static_cast<std::uint32_t>(kDo * kB), w0);
+    prior.copy_row(static_cast<std::uint32_t>(j), static_cast<std::uint32_t>(kObservedWeights),
+                   static_cast<std::uint32_t>(kDo * kB), w0);
     for (int o = 0; o < kDo; ++o) {
       Scalar acc = Scalar(0);
       for (int b = 0; b < kB; ++b)
@@ -757,8 +768,8 @@ class BlendedFilter {
         for (int s = 0; s < kS; ++s)
           x[s] += g * p[s];
       }
-      x[0] = clamp(x[0], Scalar(0), Scalar(1));
-      x[1] = clamp(x[1], Scalar(0), vmax_[c]);
+      x[kPhase] = clamp(x[kPhase], Scalar(0), Scalar(1));
+      x[kVelocity] = clamp(x[kVelocity], Scalar(0), vmax_[c]);
     }
     return true;
   }
@@ -772,14 +783,14 @@ class BlendedFilter {
       const int n = members(c);
       Scalar ph = Scalar(0), vel = Scalar(0);
       for (int j = 0; j < n; ++j) {
-        ph += X_[off + j][0];
-        vel += X_[off + j][1];
+        ph += X_[off + j][kPhase];
+        vel += X_[off + j][kVelocity];
       }
       ph /= static_cast<Scalar>(n);
       vel /= static_cast<Scalar>(n);
       Scalar var = Scalar(0);
       for (int j = 0; j < n; ++j) {
-        const Scalar d = X_[off + j][0] - ph;
+        const Scalar d = X_[off + j][kPhase] - ph;
         var += d * d;
       }
       phase_mean[c] = ph;
@@ -794,7 +805,7 @@ class BlendedFilter {
       for (int k = 0; k < kDc * kB; ++k)
         wm[k] = Scalar(0);
       for (int j = 0; j < n; ++j) {
-        const Scalar* __restrict w = X_[off + j] + 2 + kDo * kB;
+        const Scalar* __restrict w = X_[off + j] + kControlledWeights;
         for (int k = 0; k < kDc * kB; ++k)
           wm[k] += w[k];
       }

@@ -41,7 +41,7 @@ struct TrainedModel {
   int classes() const { return static_cast<int>(class_names.size()); }
   int observed() const { return static_cast<int>(observed_names.size()); }
   int controlled() const { return static_cast<int>(controlled_names.size()); }
-  int state_size() const { return 2 + (observed() + controlled()) * basis; }
+  int state_size() const { return blob::state::size(observed() + controlled(), basis); }
   int members() const;
   blob::Dims dims() const;
 

@@ -94,11 +94,35 @@ inline constexpr std::size_t kIndex = 24;  // u32 class index for per-class sect
 inline constexpr std::size_t kCrc = 28;    // u32 CRC-32 of the payload
 }  // namespace sec
 
-// State layout of one ensemble member: [phase, phase velocity, weights], weights DoF-major
-// (observed DoFs first, then controlled, each B weights).
-constexpr std::uint32_t state_size(std::uint32_t dofs, std::uint32_t basis) {
-  return 2u + dofs * basis;
+// One ensemble member's state, a row of an ENSM section and a member of the filter:
+// [phase, phase velocity, weights], the weights DoF-major (DoF d's B basis weights together;
+// the observed DoFs first, then the controlled ones). The trainer, the filter and the generated
+// dimensions read the layout from here and nowhere else.
+namespace state {
+inline constexpr int kPhase = 0;
+inline constexpr int kPhaseVelocity = 1;
+inline constexpr int kWeights = 2;  // the first weight
+// The state size for `dofs` DoFs of `basis` weights each (int in the firmware, u32 in the blob).
+template <typename Int>
+constexpr Int size(Int dofs, Int basis) {
+  return static_cast<Int>(kWeights) + dofs * basis;
 }
+// The index of DoF `dof`'s weight of basis function `b`.
+template <typename Int>
+constexpr Int weight(Int dof, Int b, Int basis) {
+  return static_cast<Int>(kWeights) + dof * basis + b;
+}
+}  // namespace state
+
+// The columns of the PRIO section, one row per class.
+namespace prior {
+inline constexpr int kClass = 0;             // the class prior pi_c
+inline constexpr int kPhaseMean = 1;         // the phase prior's mean
+inline constexpr int kPhaseVariance = 2;     // and variance
+inline constexpr int kVelocityMean = 3;      // the phase velocity's mean (per tick)
+inline constexpr int kVelocityVariance = 4;  // and variance
+inline constexpr int kColumns = 5;
+}  // namespace prior
 
 // CRC-32/ISO-HDLC (the zlib/PNG CRC): reflected polynomial 0xEDB88320, init and xorout
 // 0xFFFFFFFF. check("123456789") = 0xCBF43926.

@@ -64,7 +64,7 @@ struct Dims {
   std::uint32_t members = 0;  // sum over classes
   std::uint32_t lda_rank = 0;
   std::uint32_t dofs() const { return observed + controlled; }
-  std::uint32_t state() const { return state_size(dofs(), basis); }
+  std::uint32_t state() const { return state::size(dofs(), basis); }
 };
 
 // What the caller (the firmware, with its compile-time dimensions) requires. Members per class
