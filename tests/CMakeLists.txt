@@ -7,6 +7,8 @@ include(GoogleTest)
 # (test honesty.test_properties checks both). Command-line checks go through
 # tools/expect_run.sh, which checks the exit code and the output together.
 set(BBIP_EXPECT_RUN ${CMAKE_CURRENT_SOURCE_DIR}/tools/expect_run.sh)
+# The command-line tests' scripts (each says what it checks and takes its paths as arguments).
+set(BBIP_CLI ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 
 # The firmware's own tests, which need no host tools: they run in a firmware-only build too
 # (-DBBIP_BUILD_HOST_TOOLS=OFF, test architecture.firmware_only_build).
@@ -26,9 +28,9 @@ endif()
 # The firmware library must not reference any allocator: nm over the default firmware filter,
 # the verifier and the model data (DESIGN.md section 5).
 add_test(NAME firmware.no_allocator_symbols
-  COMMAND sh -c "\"$0\" \"$1\" \"$2\" \"$3\" && nm -C \"$1\" | grep -q 'default_filter_tick'"
-          ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_no_allocators.sh
-          $<TARGET_FILE:bbip_firmware_default> $<TARGET_FILE:bbip_blob_verify> $<TARGET_FILE:bbip_model_hug_default>)
+  COMMAND ${BBIP_CLI}/no_allocator_symbols.sh ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_no_allocators.sh
+          $<TARGET_FILE:bbip_firmware_default> $<TARGET_FILE:bbip_blob_verify>
+          $<TARGET_FILE:bbip_model_hug_default>)
 set_tests_properties(firmware.no_allocator_symbols PROPERTIES LABELS runtime)
 # Its positive control: a library that calls every allocator is refused, each one named.
 add_library(bbip_allocating_control STATIC tools/allocating.cpp)
@@ -69,9 +71,7 @@ bbip_add_gtest(synth_test LABELS synth SOURCES host/synth_test.cpp)
 
 # The command line end to end: a small simulated dataset, read back through `bbip data`.
 set(_cli_out ${CMAKE_CURRENT_BINARY_DIR}/cli_dataset)
-add_test(NAME cli.synth_small
-  COMMAND sh -c "rm -rf \"$1\" && \"$0\" synth --out \"$1\" --participants 2 --demos-per-class 2 --switching-demos 2 --seed 7"
-          $<TARGET_FILE:bbip> ${_cli_out})
+add_test(NAME cli.synth_small COMMAND ${BBIP_CLI}/synth_small.sh $<TARGET_FILE:bbip> ${_cli_out})
 set_tests_properties(cli.synth_small PROPERTIES FIXTURES_SETUP small_dataset)
 add_test(NAME cli.data_summary
   COMMAND ${BBIP_EXPECT_RUN} --match "left_high +4 demos"
@@ -80,8 +80,7 @@ set_tests_properties(cli.data_summary PROPERTIES FIXTURES_REQUIRED small_dataset
 # An output folder with something in it is refused, and --overwrite replaces an earlier dataset
 # (a stale demo left there is gone) but not a folder with other files in it.
 add_test(NAME cli.synth_output_folder
-  COMMAND sh -c "set -e; d=\"$2/synth_out\"; rm -rf \"$d\"; mkdir -p \"$d/middle\"; echo stale > \"$d/middle/p09_d09.csv\"; \"$1\" --rc 1 --match 'is not empty .*--overwrite' -- \"$0\" synth --out \"$d\" --participants 1 --demos-per-class 1 --switching-demos 0; test -f \"$d/middle/p09_d09.csv\"; \"$0\" synth --out \"$d\" --participants 1 --demos-per-class 1 --switching-demos 0 --overwrite > /dev/null; test ! -e \"$d/middle/p09_d09.csv\"; test -f \"$d/middle/p01_d01.csv\"; echo notes > \"$d/notes.txt\"; \"$1\" --rc 1 --match 'notes.txt is not something bbip synth writes' -- \"$0\" synth --out \"$d\" --participants 1 --demos-per-class 1 --switching-demos 0 --overwrite; test -f \"$d/notes.txt\"; test -f \"$d/middle/p01_d01.csv\""
-          $<TARGET_FILE:bbip> ${BBIP_EXPECT_RUN} ${CMAKE_CURRENT_BINARY_DIR})
+  COMMAND ${BBIP_CLI}/synth_output_folder.sh $<TARGET_FILE:bbip> ${BBIP_EXPECT_RUN} ${CMAKE_CURRENT_BINARY_DIR})
 # A bad file: exit code 1 (not a crash) and the located message.
 add_test(NAME cli.data_rejects_bad_dir
   COMMAND ${BBIP_EXPECT_RUN} --rc 1 --match "bad.csv:3:2: column 'head_x': non-finite value 'nan'"
@@ -100,9 +99,9 @@ if(BBIP_SYSTEM_PYTHON)
   # both tables (accuracy, probability of the true class) with all ten tenths and six columns,
   # and late in the hug (last tenth) one frame's LDA tells the class on held-out people.
   add_test(NAME plot.separability_history
-    COMMAND sh -c "out=$(\"$0\" \"$1\" --data \"$2\" --out \"$3\" --separability --history) || exit 1; echo \"$out\"; echo \"$out\" | awk '/every 6th frame/ {t++; next} t == 1 && NF == 7 {n++; last = $2} t == 2 && NF == 7 {m++} END {exit !(n == 10 && m == 10 && last >= 0.9)}'"
-            ${BBIP_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/host_tools/scripts/plot_dataset.py
-            ${_cli_out} ${CMAKE_CURRENT_BINARY_DIR}/dataset_small_sep.png)
+    COMMAND ${BBIP_CLI}/separability_history.sh ${BBIP_SYSTEM_PYTHON}
+            ${PROJECT_SOURCE_DIR}/host_tools/scripts/plot_dataset.py ${_cli_out}
+            ${CMAKE_CURRENT_BINARY_DIR}/dataset_small_sep.png)
   set_tests_properties(plot.separability_history PROPERTIES FIXTURES_REQUIRED small_dataset
     LABELS synth)
 endif()
@@ -113,8 +112,7 @@ bbip_add_gtest(train_test LABELS "train;blob" SOURCES host/train_test.cpp)
 
 set(_model_dir ${CMAKE_CURRENT_BINARY_DIR}/cli_model)
 add_test(NAME cli.train_small
-  COMMAND sh -c "rm -rf \"$1\" && mkdir -p \"$1\" && \"$3\" --match 'model [0-9a-f]+: 3 classes' -- \"$0\" train --data \"$2\" --out \"$1/model.blob\""
-          $<TARGET_FILE:bbip> ${_model_dir} ${_cli_out} ${BBIP_EXPECT_RUN})
+  COMMAND ${BBIP_CLI}/train_small.sh $<TARGET_FILE:bbip> ${BBIP_EXPECT_RUN} ${_cli_out} ${_model_dir})
 set_tests_properties(cli.train_small PROPERTIES FIXTURES_REQUIRED small_dataset
   FIXTURES_SETUP small_model)
 add_test(NAME cli.inspect_good
@@ -124,8 +122,7 @@ set_tests_properties(cli.inspect_good PROPERTIES FIXTURES_REQUIRED small_model)
 # A corrupted copy: exit 1 and the status name.
 # One byte in the middle of the blob, inside the ensembles (the bulk of it), not in padding.
 add_test(NAME cli.inspect_corrupt
-  COMMAND sh -c "cp \"$1/model.blob\" \"$1/bad.blob\" && printf '\\377' | dd of=\"$1/bad.blob\" bs=1 seek=$(( $(stat -c %s \"$1/bad.blob\") / 2 )) conv=notrunc 2>/dev/null; out=$(\"$0\" inspect \"$1/bad.blob\"); rc=$?; echo \"$out\"; [ $rc -eq 1 ] && echo \"$out\" | grep -q 'verification FAILED: section_crc_mismatch'"
-          $<TARGET_FILE:bbip> ${_model_dir})
+  COMMAND ${BBIP_CLI}/inspect_corrupt.sh $<TARGET_FILE:bbip> ${BBIP_EXPECT_RUN} ${_model_dir})
 set_tests_properties(cli.inspect_corrupt PROPERTIES FIXTURES_REQUIRED small_model)
 set_tests_properties(cli.train_small cli.inspect_good cli.inspect_corrupt PROPERTIES LABELS "blob;train")
 
@@ -170,8 +167,8 @@ target_compile_definitions(tiny_model_test PRIVATE BBIP_TOY_DATASET="${_toy}/ds"
 gtest_discover_tests(tiny_model_test PROPERTIES LABELS runtime DISCOVERY_TIMEOUT 60)
 # bbip replay has no firmware build for the toy's dimensions: a clear error, exit 1.
 add_test(NAME cli.replay_unknown_dims
-  COMMAND sh -c "out=$(\"$0\" replay --model \"$1\" --demo \"$2\" --out /dev/null 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 1 ] && echo \"$out\" | grep -q 'no firmware build for this model'"
-          $<TARGET_FILE:bbip> ${_toy}/toy.blob ${_toy}/ds/k0/d000.csv)
+  COMMAND ${BBIP_CLI}/replay_unknown_dims.sh $<TARGET_FILE:bbip> ${BBIP_EXPECT_RUN} ${_toy}/toy.blob
+          ${_toy}/ds/k0/d000.csv)
 
 # Golden replay (PX4's change indicator): the committed switching demo through the committed
 # default model must give the committed predictions to the last bit. After an intended change:
@@ -181,36 +178,35 @@ add_test(NAME cli.replay_unknown_dims
 # and commit the new file with the reason.
 set(_golden ${PROJECT_SOURCE_DIR}/tests/golden/left_high_to_right_high_s01_d01)
 add_test(NAME golden.switching_replay
-  COMMAND sh -c "\"$0\" replay --model \"$1\" --demo \"$2.csv\" --out \"$3\" && cmp \"$2.replay.csv\" \"$3\""
-          $<TARGET_FILE:bbip> ${PROJECT_SOURCE_DIR}/codegen/models/hug_default.blob ${_golden}
-          ${CMAKE_CURRENT_BINARY_DIR}/golden_replay.csv)
+  COMMAND ${BBIP_CLI}/golden_replay.sh $<TARGET_FILE:bbip> ${PROJECT_SOURCE_DIR}/codegen/models/hug_default.blob
+          ${_golden} default ${CMAKE_CURRENT_BINARY_DIR}/golden_replay.csv)
 # The same demo with the frame-alone evidence (no look-ahead) gives, bit for bit, what the
 # default gave before the look-ahead and its smoothing were added (commit 751a611's golden
 # file), and with the pure-class evidence too (no blend hypotheses) what it gave before the blends
 # were added (commit 0ef77cf's): --evidence-lookahead 0 --class-smoothing 0 and --class-blends 0
 # are those evidences, unchanged.
 add_test(NAME golden.switching_replay_frame_evidence
-  COMMAND sh -c "\"$0\" replay --model \"$1\" --demo \"$2.csv\" --out \"$3\" --evidence-lookahead 0 --class-smoothing 0 && cmp \"$2.frame_evidence.replay.csv\" \"$3\""
-          $<TARGET_FILE:bbip> ${PROJECT_SOURCE_DIR}/codegen/models/hug_default.blob ${_golden}
-          ${CMAKE_CURRENT_BINARY_DIR}/golden_replay_frame.csv)
+  COMMAND ${BBIP_CLI}/golden_replay.sh $<TARGET_FILE:bbip> ${PROJECT_SOURCE_DIR}/codegen/models/hug_default.blob
+          ${_golden} frame_evidence ${CMAKE_CURRENT_BINARY_DIR}/golden_replay_frame.csv
+          --evidence-lookahead 0 --class-smoothing 0)
 add_test(NAME golden.switching_replay_pure_classes
-  COMMAND sh -c "\"$0\" replay --model \"$1\" --demo \"$2.csv\" --out \"$3\" --evidence-lookahead 0 --class-smoothing 0 --class-blends 0 && cmp \"$2.pure_classes.replay.csv\" \"$3\""
-          $<TARGET_FILE:bbip> ${PROJECT_SOURCE_DIR}/codegen/models/hug_default.blob ${_golden}
-          ${CMAKE_CURRENT_BINARY_DIR}/golden_replay_pure.csv)
+  COMMAND ${BBIP_CLI}/golden_replay.sh $<TARGET_FILE:bbip> ${PROJECT_SOURCE_DIR}/codegen/models/hug_default.blob
+          ${_golden} pure_classes ${CMAKE_CURRENT_BINARY_DIR}/golden_replay_pure.csv
+          --evidence-lookahead 0 --class-smoothing 0 --class-blends 0)
 # Replaying a directory of symlinked demos writes beside the output, never through the links
 # (fs::relative resolved them once and overwrote the demos).
 add_test(NAME cli.replay_symlinked_demos
-  COMMAND sh -c "set -e; d=\"$3/replay_links\"; rm -rf \"$d\"; mkdir -p \"$d/in\"; cp \"$2.csv\" \"$d/demo.csv\"; ln -s \"$d/demo.csv\" \"$d/in/linked.csv\"; \"$0\" replay --model \"$1\" --demo \"$d/in\" --out \"$d/out\" >/dev/null; cmp \"$2.csv\" \"$d/demo.csv\"; test -f \"$d/out/linked.csv\""
-          $<TARGET_FILE:bbip> ${PROJECT_SOURCE_DIR}/codegen/models/hug_default.blob ${_golden}
+  COMMAND ${BBIP_CLI}/replay_symlinked_demos.sh $<TARGET_FILE:bbip>
+          ${PROJECT_SOURCE_DIR}/codegen/models/hug_default.blob ${_golden}.csv
           ${CMAKE_CURRENT_BINARY_DIR})
 # The committed default models are what the documented commands make (bit for bit).
 add_test(NAME models.default_blobs_reproduce
-  COMMAND sh -c "set -e; d=\"$1/regen\"; rm -rf \"$d\"; mkdir -p \"$d\"; cd \"$d\"; \"$0\" synth --out out/hug_default >/dev/null; \"$0\" train --data out/hug_default --out a.blob >/dev/null; \"$0\" train --data out/hug_default --out b.blob --single-class >/dev/null; cmp a.blob \"$2/hug_default.blob\"; cmp b.blob \"$2/hug_default_bip.blob\""
-          $<TARGET_FILE:bbip> ${CMAKE_CURRENT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/codegen/models)
+  COMMAND ${BBIP_CLI}/default_blobs_reproduce.sh $<TARGET_FILE:bbip> ${CMAKE_CURRENT_BINARY_DIR}
+          ${PROJECT_SOURCE_DIR}/codegen/models)
 # bbip codegen from the command line writes the two files.
 add_test(NAME cli.codegen
-  COMMAND sh -c "\"$0\" codegen \"$1\" --out \"$2\" --name hug && grep -q 'kMembersPerClass' \"$2/model_dims.hpp\" && grep -q 'alignas(16) const std::uint8_t kBlob' \"$2/model_data.cpp\""
-          $<TARGET_FILE:bbip> ${PROJECT_SOURCE_DIR}/codegen/models/hug_default.blob ${CMAKE_CURRENT_BINARY_DIR}/codegen_cli)
+  COMMAND ${BBIP_CLI}/codegen.sh $<TARGET_FILE:bbip> ${PROJECT_SOURCE_DIR}/codegen/models/hug_default.blob
+          ${CMAKE_CURRENT_BINARY_DIR}/codegen_cli)
 set_tests_properties(cli.replay_unknown_dims cli.replay_symlinked_demos golden.switching_replay
   golden.switching_replay_frame_evidence golden.switching_replay_pure_classes
   models.default_blobs_reproduce cli.codegen
@@ -225,23 +221,21 @@ set(_eval ${CMAKE_CURRENT_BINARY_DIR}/eval)
 # Other class and DoF counts: 3 classes, 4 observed + 2 controlled, a switching folder, no robot;
 # the output path has a space and a quote in it (the evaluator runs shell commands on it).
 add_test(NAME eval.other_dimensions
-  COMMAND sh -c "set -e; rm -rf \"$2\"; \"$1\" \"$2/ds\" 3 12 4 2 7 6; printf 'dataset:\\n  observed: [o0, o1, o2, o3]\\n  controlled: [c0, c1]\\nbasis: {count: 5, width: 0.03}\\nfilter: {measurement_noise_scale: 30.0}\\n' > \"$2/toy.yaml\"; \"$0\" eval --data \"$2/ds\" --config \"$2/toy.yaml\" --out \"$2/out\" --lstm-epochs 2; /usr/bin/python3 \"$3\" \"$2/out\" --methods B-BIP,BIP,ProMP,LSTM --sets non_switching,switching,k0_to_k1 --bbip-beats-bip switching"
-          $<TARGET_FILE:bbip> $<TARGET_FILE:make_toy_dataset> "${_eval}/other dims'q"
-          ${CMAKE_CURRENT_SOURCE_DIR}/eval/check_results.py)
+  COMMAND ${BBIP_CLI}/eval_other_dimensions.sh $<TARGET_FILE:bbip> $<TARGET_FILE:make_toy_dataset>
+          "${_eval}/other dims'q" ${CMAKE_CURRENT_SOURCE_DIR}/eval/check_results.py)
 # The reduced evaluation of the hug benchmark: 3 people x 6 demos per class, 4 switching demos
 # per transition (fixture reduced_hug: the tests below read its output).
 add_test(NAME eval.reduced_hug
-  COMMAND sh -c "set -e; rm -rf \"$1\"; \"$0\" synth --out \"$1/ds\" --participants 3 --demos-per-class 6 --switching-demos 4 --unswitched \"$1/twins\" > /dev/null; \"$0\" eval --data \"$1/ds\" --out \"$1/out\" --lstm-epochs 2; /usr/bin/python3 \"$2\" \"$1/out\" --methods B-BIP,BIP,ProMP,LSTM --sets non_switching,switching,left_high_to_right_high,right_high_to_left_high --figures fig5_lag.png,fig6_switching.png --command-speed"
-          $<TARGET_FILE:bbip> ${_eval}/reduced_hug ${CMAKE_CURRENT_SOURCE_DIR}/eval/check_results.py)
+  COMMAND ${BBIP_CLI}/eval_reduced_hug.sh $<TARGET_FILE:bbip> ${_eval}/reduced_hug
+          ${CMAKE_CURRENT_SOURCE_DIR}/eval/check_results.py)
 set_tests_properties(eval.other_dimensions eval.reduced_hug PROPERTIES LABELS eval TIMEOUT 900
   RUN_SERIAL TRUE)
 set_tests_properties(eval.reduced_hug PROPERTIES FIXTURES_SETUP reduced_hug)
 # Bad input to the evaluator: a --test-dir with a non-finite value fails with the located message
 # (exit code 1) before anything is trained; an unknown method is named.
 add_test(NAME eval.rejects_bad_input
-  COMMAND sh -c "out=$(\"$0\" eval --data \"$1\" --test-dir \"$2\" --out \"$3\" 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 1 ] || exit 1; echo \"$out\" | grep -q \"bad.csv:3:2: column 'head_x': non-finite value 'nan'\" || exit 1; if echo \"$out\" | grep -q trained; then exit 1; fi; out=$(\"$0\" eval --data \"$1\" --out \"$3\" --methods B-BIP,Foo 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 1 ] && echo \"$out\" | grep -q \"unknown method 'Foo'\""
-          $<TARGET_FILE:bbip> ${_cli_out} ${CMAKE_CURRENT_SOURCE_DIR}/data/broken_dataset
-          ${_eval}/bad_input)
+  COMMAND ${BBIP_CLI}/eval_rejects_bad_input.sh $<TARGET_FILE:bbip> ${BBIP_EXPECT_RUN} ${_cli_out}
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/broken_dataset ${_eval}/bad_input)
 set_tests_properties(eval.rejects_bad_input PROPERTIES LABELS eval FIXTURES_REQUIRED small_dataset)
 # Command speeds of the reduced run's traces (switching and non-switching): the script runs, and
 # the demonstrated robot stays within the URDF's velocity limits (the simulator's promise; 1e-3
@@ -272,8 +266,7 @@ set_tests_properties(eval.seed_comparison PROPERTIES LABELS eval FIXTURES_REQUIR
 # byte (it is the default), seed 2 other ones. Both runs write to one --out, so the firmware
 # replay for the reduced model's dimensions is built once.
 add_test(NAME eval.filter_seed
-  COMMAND sh -c "set -e; rm -rf \"$1/fs\"; for s in 2 1; do \"$0\" eval --data \"$1/ds\" --out \"$1/fs\" --methods B-BIP --filter-seed $s --no-figures > /dev/null; grep '^B-BIP,' \"$1/fs/per_demo.csv\" | sort > \"$1/fs_b$s.csv\"; done; grep '^B-BIP,' \"$1/out/per_demo.csv\" | sort | cmp - \"$1/fs_b1.csv\"; test -s \"$1/fs_b1.csv\"; if cmp -s \"$1/fs_b1.csv\" \"$1/fs_b2.csv\"; then exit 1; fi"
-          $<TARGET_FILE:bbip> ${_eval}/reduced_hug)
+  COMMAND ${BBIP_CLI}/eval_filter_seed.sh $<TARGET_FILE:bbip> ${_eval}/reduced_hug)
 set_tests_properties(eval.filter_seed PROPERTIES LABELS eval FIXTURES_REQUIRED reduced_hug)
 
 # Honesty (issue 18): checks that the suite and the docs say what is true, each one able to fail.
@@ -307,14 +300,12 @@ set_tests_properties(honesty.switching_headline PROPERTIES LABELS "eval;honesty"
 # Every test has a label, reads other tests' output only through a fixture, and checks exit
 # codes; and the check itself finds each of those problems in a made-up listing.
 add_test(NAME honesty.test_properties
-  COMMAND sh -c "\"$0\" \"$1\" && \"$2\" --rc 1 --match 'no.label: no label' --match 'depends.only: DEPENDS on makes.data without requiring its fixture' --match 'regex.only: PASS_REGULAR_EXPRESSION' --match \"needs.missing: fixture 'nobody' has no setup test\" --match '4 problems' -- \"$0\" \"$3\""
-          ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_test_properties.py ${CMAKE_BINARY_DIR}
-          ${BBIP_EXPECT_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/data/ctest_bad_properties.json)
+  COMMAND ${BBIP_CLI}/test_properties.sh ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_test_properties.py
+          ${CMAKE_BINARY_DIR} ${BBIP_EXPECT_RUN} ${CMAKE_CURRENT_SOURCE_DIR}/data/ctest_bad_properties.json)
 # scripts/test.sh fails on a skip that does not say why (scripts/check_skips.py over ctest's
 # JUnit file): an explained skip passes, a bare one and a disabled test fail.
 add_test(NAME honesty.skip_check
-  COMMAND sh -c "set -e; \"$1\" --rc 0 --match 'skipped: no original Baxter URDF' -- \"$0\" \"$2/explained.xml\"; \"$1\" --rc 1 --match 'unexplained skip: A.SkipsSilently' -- \"$0\" \"$2/unexplained.xml\"; \"$1\" --rc 1 --match 'unexplained skip: A.DISABLED_Off' -- \"$0\" \"$2/disabled.xml\""
-          ${PROJECT_SOURCE_DIR}/scripts/check_skips.py ${BBIP_EXPECT_RUN}
+  COMMAND ${BBIP_CLI}/skip_check.sh ${PROJECT_SOURCE_DIR}/scripts/check_skips.py ${BBIP_EXPECT_RUN}
           ${CMAKE_CURRENT_SOURCE_DIR}/data/junit)
 set_tests_properties(honesty.test_properties honesty.skip_check PROPERTIES LABELS honesty)
 # The numbers the README and docs quote that are cheap to remeasure (scripts/doc_numbers.py):
@@ -332,8 +323,7 @@ endif()
 # build will, so the firmware-only build compiles no code generator and no host tool.
 if(NOT BBIP_SANITIZE)
   add_test(NAME architecture.firmware_only_build
-    COMMAND sh -c "set -e; rm -rf \"$1\"; cmake -S \"$0\" -B \"$1\" -G Ninja -DCMAKE_BUILD_TYPE=Release \"-DCMAKE_CXX_COMPILER=$3\" -DBBIP_BUILD_HOST_TOOLS=OFF \"-DBBIP_CODEGEN=$2\" > \"$1.log\" 2>&1 || { cat \"$1.log\"; exit 1; }; cmake --build \"$1\" >> \"$1.log\" 2>&1 || { cat \"$1.log\"; exit 1; }; test -f \"$1/firmware/libbbip_firmware_default.a\"; for t in bbip bbip-codegen; do if [ -e \"$1/bin/$t\" ]; then echo \"the firmware-only build made $t\"; exit 1; fi; done; ctest --test-dir \"$1\" --output-on-failure"
-            ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/firmware_only
+    COMMAND ${BBIP_CLI}/firmware_only_build.sh ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/firmware_only
             $<TARGET_FILE:bbip-codegen> ${CMAKE_CXX_COMPILER})
   set_tests_properties(architecture.firmware_only_build PROPERTIES LABELS architecture
     TIMEOUT 900)

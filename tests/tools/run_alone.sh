@@ -10,9 +10,10 @@ build=$(cd "$1" && pwd)
 what=${2:-all}
 manifest=$(mktemp)
 log=$(mktemp -d)
-(cd "$build" && find . -type f | sort) > "$manifest"
+# NUL-separated: test outputs have spaces and quotes in their names.
+(cd "$build" && find . -type f -print0 | sort -z) > "$manifest"
 fresh() {
-  (cd "$build" && find . -type f | sort | comm -13 "$manifest" - | xargs -r rm -f)
+  (cd "$build" && find . -type f -print0 | sort -z | comm -z -13 "$manifest" - | xargs -0 -r rm -f)
   (cd "$build" && find . -mindepth 1 -type d -empty -delete)
 }
 failed=0
