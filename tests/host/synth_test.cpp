@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "../tools/scratch_dir.hpp"
+#include "../tools/synth_truth.hpp"
 #include "bbip/host/dataset.hpp"
 #include "bbip/host/geometry.hpp"
 #include "bbip/host/synth.hpp"
@@ -402,20 +403,14 @@ TEST(Synth, TruthFileListsEveryGlitchWhereItIs) {
   bbip::host::synthesize(o, robot());
   bbip::host::HugSimulator sim(robot());
   const auto header = sim.header();
-  std::ifstream truth(dir / "synth_truth.csv");
-  std::string line;
-  std::getline(truth, line);
-  ASSERT_EQ(line.rfind("file,label,person,duration_s,lag_s,height_m,distance_m,arm_length_m,"
-                       "switch_phase,glitch,",
-                       0),
+  const auto truth = bbip::test::read_synth_truth(dir / "synth_truth.csv");
+  ASSERT_EQ(truth.header.rfind("file,label,person,duration_s,lag_s,height_m,distance_m,"
+                               "arm_length_m,switch_phase,glitch,",
+                               0),
             0u);
   int rows = 0, glitched = 0;
-  while (std::getline(truth, line)) {
-    std::vector<std::string> cols;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');)
-      cols.push_back(c);
-    ASSERT_GE(cols.size(), 10u) << line;
+  for (const auto& cols : truth.rows) {
+    ASSERT_GE(cols.size(), 10u);
     ++rows;
     const std::string& file = cols[0];
     const auto demo = bbip::host::read_csv(dir / file);

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "../tools/scratch_dir.hpp"
+#include "../tools/synth_truth.hpp"
 #include "../tools/toy_dataset.hpp"
 #include "bbip/host/config.hpp"
 #include "bbip/host/dataset.hpp"
@@ -208,19 +209,13 @@ TEST(Train, SplitIsDisjointCompleteAndDeterministic) {
 TEST(Train, InjectedGlitchesAreDropped) {
   const auto& t = synth_trained();
   // The simulator's truth file lists the glitched demos.
-  std::ifstream truth(t.ds.root / "synth_truth.csv");
-  std::string line;
-  std::getline(truth, line);
+  const auto truth = bbip::test::read_synth_truth(t.ds.root / "synth_truth.csv");
   std::set<std::string> dropped;
   for (const auto& [cls, s] : t.report.split)
     dropped.insert(s.dropped.begin(), s.dropped.end());
   int glitched = 0, good = 0, good_dropped = 0;
-  while (std::getline(truth, line)) {
-    std::vector<std::string> cols;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');)
-      cols.push_back(c);
-    ASSERT_GT(cols.size(), 9u) << line;
+  for (const auto& cols : truth.rows) {
+    ASSERT_GT(cols.size(), 9u);
     if (!cols[9].empty()) {
       ++glitched;
       EXPECT_TRUE(dropped.count(cols[0])) << cols[0] << " (" << cols[9] << ") was not dropped";
