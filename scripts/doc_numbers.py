@@ -148,9 +148,9 @@ def main():
     glitches = int(grab(r"marker glitches injected: (\d+)", job, "glitch count"))
     demos = int(grab(r"(\d+) demos read in", job, "demo count"))
     dropped = int(grab(r"dropped (\d+) \(", job, "dropped count"))
-    c.quote("README.md", r"all (\d+) injected glitches are dropped, and so are (\d+) demos",
+    c.quote("docs/training.md", r"all (\d+) injected glitches are dropped, and so are (\d+) demos",
             (str(glitches), str(dropped - glitches)))
-    c.quote("README.md", r"\((\d+) of (\d+); the paper dropped", (str(dropped), str(demos)))
+    c.quote("docs/training.md", r"\((\d+) of (\d+); the paper dropped", (str(dropped), str(demos)))
     mse = re.findall(r"MSE ([0-9.]+) rad\^2", job)
     c.quote("README.md", r"On this hug B-BIP's error is ([0-9.]+) rad² and plain BIP's ([0-9.]+)\.",
             tuple(f"{float(v):.4f}" for v in mse[:2]))
@@ -169,20 +169,17 @@ def main():
     out = run([os.path.join(bin_dir, "filter_test"), "--gtest_filter=*DoublePrecision*"])
     ctl, prob, phase = grab(r"float vs double over \d+ ticks: controlled (\S+) rad, class "
                             r"probability (\S+), phase (\S+)", out, "float vs double")
-    c.quote("README.md", r"float agrees with the double instantiation of the same code to\s+(\S+) rad",
-            sig(ctl, 2))
     c.quote("docs/runtime.md", r"controlled DoFs (\S+) rad, phase (\S+), class probability "
             r"([0-9.e-]+)", (sig(ctl, 3), sig(phase, 2), sig(prob, 2)))
     out = run([os.path.join(bin_dir, "kinematics_test"), "--gtest_filter=*Kdl*"])
     worst = max(float(v) for v in re.findall(r"position (\S+) m", out))
-    c.quote("README.md", r"worst position\s+error (\S+) m over\s+2000 random", sig(worst, 2))
+    c.quote("docs/training.md", r"worst position\s+error (\S+) m over\s+2000 random",
+            sig(worst, 2))
 
     # Instructions per tick of the default model.
     ipt = instructions_per_tick(bbip, work)
     # The count varies by a few instructions per tick with the machine (glibc picks its memcpy
     # by CPU): 0.5 % is far above that and far below any change of the code's work.
-    c.quote("README.md", r"A tick of the default model costs ([0-9.]+) M instructions",
-            str(ipt / 1e6), tolerance=0.005)
     c.quote("docs/runtime.md", r"instructions per tick, default model \| ([0-9,]+):",
             str(ipt), tolerance=0.005)
 
@@ -191,11 +188,12 @@ def main():
         run([bbip, "eval", "--data", os.path.join(work, "out", "hug_default"), "--out", ev,
              "--methods", "B-BIP,BIP", "--no-figures"])
         r = json.load(open(os.path.join(ev, "results.json")))
-        sw = {m: r["methods"][m]["switching"]["mse"] for m in ("B-BIP", "BIP")}
+        rows = {m: tuple(f"{r['methods'][m][s]['mse']:.5f}" for s in ("non_switching", "switching"))
+               for m in ("B-BIP", "BIP")}
         e = r["significance"]["switching"]["b_bip_over_bip"]
         lo, hi = e["bootstrap_ci95"]
-        c.quote("README.md", r"the means are ([0-9.]+) \(B-BIP\) and ([0-9.]+) \(BIP\)",
-                (f"{sw['B-BIP']:.4f}", f"{sw['BIP']:.4f}"))
+        c.quote("README.md", r"\| B-BIP \| \**([0-9.]+) ± [0-9.]+\** \| \**([0-9.]+) ±", rows["B-BIP"])
+        c.quote("README.md", r"\| BIP \| \**([0-9.]+) ± [0-9.]+\** \| \**([0-9.]+) ±", rows["BIP"])
         c.quote("README.md", r"at ([0-9.]+) × BIP's error", f"{e['ratio']:.3f}")
         c.quote("README.md", r"bootstrap 95 % interval ([0-9.]+)–([0-9.]+)\)",
                 (f"{lo:.3f}", f"{hi:.3f}"))
