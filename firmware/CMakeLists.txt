@@ -1,6 +1,6 @@
-# The firmware runtime. Header-only templates for now (math, kinematics); the filter, safety gate
-# and controller tick join here. Everything in firmware/ builds with bbip_firmware_flags (no
-# exceptions, no RTTI) when compiled into a firmware image.
+# The firmware runtime: header-only templates in include/bbip/fw/ (the controller tick, the filter
+# and its parts, kinematics) and include/bbip/detmath.hpp (docs/architecture.md). Everything in
+# firmware/ builds with bbip_firmware_flags (no exceptions, no RTTI) when compiled into an image.
 add_library(bbip_firmware INTERFACE)
 target_include_directories(bbip_firmware INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(bbip_firmware INTERFACE Eigen3::Eigen bbip_fp_policy bbip_blob_verify)

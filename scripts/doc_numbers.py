@@ -110,9 +110,10 @@ class Claims:
                                    f"('{pattern}')")
 
 
-def instructions_per_tick(bbip, work):
-    """Callgrind's count inside FirmwareReplay::run for 240 and 60 frames of the golden demo,
-    per tick of the difference (the replay's start-up cancels)."""
+def instructions_per_tick(bin_dir, work):
+    """Callgrind's count inside the flash image's controller tick (tick_count: the default model,
+    exact sizes) for 240 and 60 frames of the golden demo, per tick of the difference (the first
+    ticks, before the look-ahead has its frames, cancel)."""
     if shutil.which("valgrind") is None:
         sys.exit("doc_numbers: valgrind is not installed (scripts/setup.sh installs it)")
     rows = open(GOLDEN).read().splitlines(keepends=True)
@@ -122,8 +123,7 @@ def instructions_per_tick(bbip, work):
         with open(demo, "w") as f:
             f.writelines(rows[:n + 1])
         out = run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={work}/cg{n}.out",
-                   "--toggle-collect=bbip::host::FirmwareReplay<bbip::model::hug_default::Dims>::run*",
-                   bbip, "replay", "--model", DEFAULT_BLOB, "--demo", demo, "--out", os.devnull])
+                   "--toggle-collect=one_tick*", os.path.join(bin_dir, "tick_count"), demo])
         counts[n] = int(grab(r"Collected : (\d+)", out, "callgrind total"))
     return (counts[240] - counts[60]) / 180.0
 
@@ -177,7 +177,7 @@ def main():
             sig(worst, 2))
 
     # Instructions per tick of the default model.
-    ipt = instructions_per_tick(bbip, work)
+    ipt = instructions_per_tick(bin_dir, work)
     # The count varies by a few instructions per tick with the machine (glibc picks its memcpy
     # by CPU): 0.5 % is far above that and far below any change of the code's work.
     c.quote("docs/runtime.md", r"instructions per tick, default model \| ([0-9,]+):",

@@ -18,7 +18,7 @@ gtest_discover_tests(detmath_test PROPERTIES LABELS kinematics DISCOVERY_TIMEOUT
 # The no-heap proof replaces malloc and operator new; sanitizers bring their own allocator, so it
 # runs in the plain presets (release, debug), which is what ships.
 if(NOT BBIP_SANITIZE)
-  add_executable(alloc_test runtime/alloc_test.cpp)
+  add_executable(alloc_test firmware/alloc_test.cpp)
   target_link_libraries(alloc_test PRIVATE bbip_firmware bbip_model_hug_default bbip_warnings GTest::gtest_main ${CMAKE_DL_LIBS})
   # operator delete frees what our operator new took from the real malloc: not a mismatch.
   target_compile_options(alloc_test PRIVATE -Wno-mismatched-new-delete)
@@ -63,11 +63,11 @@ function(bbip_add_gtest name)
   gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
 endfunction()
 
-bbip_add_gtest(kinematics_test LABELS kinematics SOURCES host/kinematics_test.cpp)
+bbip_add_gtest(kinematics_test LABELS kinematics SOURCES firmware/kinematics_test.cpp)
 target_include_directories(kinematics_test SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(kinematics_test PRIVATE ${orocos_kdl_LIBRARIES})
-bbip_add_gtest(dataset_test LABELS dataset SOURCES host/dataset_test.cpp)
-bbip_add_gtest(synth_test LABELS synth SOURCES host/synth_test.cpp)
+bbip_add_gtest(dataset_test LABELS dataset SOURCES host_tools/dataset_test.cpp)
+bbip_add_gtest(synth_test LABELS synth SOURCES host_tools/synth_test.cpp)
 
 # The command line end to end: a small simulated dataset, read back through `bbip data`.
 set(_cli_out ${CMAKE_CURRENT_BINARY_DIR}/cli_dataset)
@@ -107,8 +107,8 @@ if(BBIP_SYSTEM_PYTHON)
 endif()
 
 # Trainer and model blob (issue 3).
-bbip_add_gtest(blob_test LABELS blob SOURCES host/blob_test.cpp)
-bbip_add_gtest(train_test LABELS "train;blob" SOURCES host/train_test.cpp)
+bbip_add_gtest(blob_test LABELS blob SOURCES model_blob/blob_test.cpp)
+bbip_add_gtest(train_test LABELS "train;blob" SOURCES host_tools/train_test.cpp)
 
 set(_model_dir ${CMAKE_CURRENT_BINARY_DIR}/cli_model)
 add_test(NAME cli.train_small
@@ -125,14 +125,23 @@ add_test(NAME cli.inspect_corrupt
   COMMAND ${BBIP_CLI}/inspect_corrupt.sh $<TARGET_FILE:bbip> ${BBIP_EXPECT_RUN} ${_model_dir})
 set_tests_properties(cli.inspect_corrupt PROPERTIES FIXTURES_REQUIRED small_model)
 set_tests_properties(cli.train_small cli.inspect_good cli.inspect_corrupt PROPERTIES LABELS "blob;train")
+# The issue-19 example: a model trained on one's own demos replays, with no compiler on PATH.
+add_test(NAME architecture.replay_new_dimensions
+  COMMAND ${BBIP_CLI}/replay_new_dimensions.sh $<TARGET_FILE:bbip> ${BBIP_EXPECT_RUN}
+          ${_model_dir}/model.blob ${_cli_out}/switching ${CMAKE_CURRENT_BINARY_DIR}/replay_new_dims)
+set_tests_properties(architecture.replay_new_dimensions PROPERTIES LABELS architecture
+  FIXTURES_REQUIRED "small_dataset;small_model")
 
 # Runtime, codegen and replay (issue 4).
-bbip_add_gtest(filter_test LABELS runtime SOURCES runtime/filter_test.cpp LIBS bbip_model_hug_default bbip_model_hug_default_bip)
+bbip_add_gtest(filter_test LABELS runtime SOURCES firmware/filter_test.cpp LIBS bbip_model_hug_default bbip_model_hug_default_bip)
 
 # Benchmarks (built, not run by ctest: speed targets belong in benchmarks you rerun).
 find_package(benchmark REQUIRED)
 add_library(bbip_bench_paper_blob STATIC bench/paper_blob.cpp)
 target_link_libraries(bbip_bench_paper_blob PUBLIC bbip_host bbip_model_hug_default PRIVATE bbip_warnings)
+# The flash image's tick once per demo frame, for callgrind's instruction count (doc_numbers.py).
+add_executable(tick_count bench/tick_count.cpp)
+target_link_libraries(tick_count PRIVATE bbip_host bbip_model_hug_default bbip_warnings)
 add_executable(tick_benchmark bench/tick_benchmark.cpp)
 target_link_libraries(tick_benchmark PRIVATE bbip_bench_paper_blob bbip_warnings benchmark::benchmark)
 # The same code built for speed only, for comparison: not bit-exact across targets.
@@ -161,15 +170,17 @@ add_custom_command(
   VERBATIM)
 add_custom_target(bbip_toy_blob DEPENDS ${_toy}/toy.blob)
 bbip_add_model(bbip_model_toy ${_toy}/toy.blob toy)
-add_executable(tiny_model_test runtime/tiny_model_test.cpp)
+add_executable(tiny_model_test firmware/tiny_model_test.cpp)
 target_link_libraries(tiny_model_test PRIVATE bbip_host bbip_model_toy bbip_warnings GTest::gtest_main)
 target_compile_definitions(tiny_model_test PRIVATE BBIP_TOY_DATASET="${_toy}/ds")
 gtest_discover_tests(tiny_model_test PROPERTIES LABELS runtime DISCOVERY_TIMEOUT 60)
-# bbip replay has no firmware build for the toy's dimensions: a clear error, exit 1.
-add_test(NAME cli.replay_unknown_dims
-  COMMAND ${BBIP_CLI}/replay_unknown_dims.sh $<TARGET_FILE:bbip> ${BBIP_EXPECT_RUN} ${_toy}/toy.blob
-          ${_toy}/ds/k0/d000.csv)
-
+# The exact-size controller and the replay's capacity shape agree bit for bit (three models).
+add_executable(shape_test firmware/shape_test.cpp)
+target_link_libraries(shape_test PRIVATE bbip_replay bbip_model_hug_default bbip_model_hug_default_bip
+  bbip_model_toy bbip_warnings GTest::gtest_main)
+target_compile_definitions(shape_test PRIVATE BBIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  BBIP_TOY_DATASET="${_toy}/ds")
+gtest_discover_tests(shape_test PROPERTIES LABELS architecture DISCOVERY_TIMEOUT 60)
 # Golden replay (PX4's change indicator): the committed switching demo through the committed
 # default model must give the committed predictions to the last bit. After an intended change:
 #   build/release/bin/bbip replay --model codegen/models/hug_default.blob \
@@ -207,29 +218,31 @@ add_test(NAME models.default_blobs_reproduce
 add_test(NAME cli.codegen
   COMMAND ${BBIP_CLI}/codegen.sh $<TARGET_FILE:bbip> ${PROJECT_SOURCE_DIR}/codegen/models/hug_default.blob
           ${CMAKE_CURRENT_BINARY_DIR}/codegen_cli)
-set_tests_properties(cli.replay_unknown_dims cli.replay_symlinked_demos golden.switching_replay
+set_tests_properties(cli.replay_symlinked_demos golden.switching_replay
   golden.switching_replay_frame_evidence golden.switching_replay_pure_classes
   models.default_blobs_reproduce cli.codegen
   PROPERTIES LABELS runtime)
 
 
-# Evaluation (issue 5): the ProMP baseline, replay files, and `bbip eval` end to end on small
-# datasets. Both end-to-end runs train models whose dimensions are not compiled into bbip, so the
-# evaluator configures and builds a firmware replay for them (the path a user's own dataset takes).
-bbip_add_gtest(eval_test LABELS eval SOURCES eval/eval_test.cpp LIBS bbip_replay)
+# Evaluation (issue 5): the ProMP baseline, the replay harness, and `bbip eval` end to end on small
+# datasets. Both end-to-end runs train models of new dimensions, which the replay takes as they
+# come (the path a user's own dataset takes).
+bbip_add_gtest(eval_test LABELS eval SOURCES host_tools/eval_test.cpp LIBS bbip_replay)
 set(_eval ${CMAKE_CURRENT_BINARY_DIR}/eval)
-# Other class and DoF counts: 3 classes, 4 observed + 2 controlled, a switching folder, no robot;
-# the output path has a space and a quote in it (the evaluator runs shell commands on it).
+# Other class and DoF counts: 3 classes, 4 observed + 2 controlled, a switching folder, no robot,
+# no compiler or cmake on PATH; the output path has a space and a quote in it (the evaluator runs
+# shell commands on it).
 add_test(NAME eval.other_dimensions
   COMMAND ${BBIP_CLI}/eval_other_dimensions.sh $<TARGET_FILE:bbip> $<TARGET_FILE:make_toy_dataset>
-          "${_eval}/other dims'q" ${CMAKE_CURRENT_SOURCE_DIR}/eval/check_results.py)
+          "${_eval}/other dims'q" ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_results.py)
 # The reduced evaluation of the hug benchmark: 3 people x 6 demos per class, 4 switching demos
 # per transition (fixture reduced_hug: the tests below read its output).
 add_test(NAME eval.reduced_hug
   COMMAND ${BBIP_CLI}/eval_reduced_hug.sh $<TARGET_FILE:bbip> ${_eval}/reduced_hug
-          ${CMAKE_CURRENT_SOURCE_DIR}/eval/check_results.py)
+          ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_results.py)
 set_tests_properties(eval.other_dimensions eval.reduced_hug PROPERTIES LABELS eval TIMEOUT 900
   RUN_SERIAL TRUE)
+set_tests_properties(eval.other_dimensions PROPERTIES LABELS "eval;architecture")
 set_tests_properties(eval.reduced_hug PROPERTIES FIXTURES_SETUP reduced_hug)
 # Bad input to the evaluator: a --test-dir with a non-finite value fails with the located message
 # (exit code 1) before anything is trained; an unknown method is named.
@@ -259,7 +272,7 @@ set_tests_properties(eval.switch_bound PROPERTIES LABELS eval FIXTURES_REQUIRED 
 # seeds, one person carrying the difference), and on the reduced run its difference is the one
 # in results.json.
 add_test(NAME eval.seed_comparison
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/eval/check_seed_comparison.py
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_seed_comparison.py
           ${_eval}/reduced_hug/out)
 set_tests_properties(eval.seed_comparison PROPERTIES LABELS eval FIXTURES_REQUIRED reduced_hug)
 # --filter-seed reaches the firmware filter: seed 1 gives the reduced run's B-BIP rows byte for
@@ -292,7 +305,7 @@ endif()
 # 1 gives 0.378, the default set 0.462; synth seeds 1-6 of the reduced set 0.20-0.69,
 # docs/testing.md), with the report's bootstrap interval around the ratio.
 add_test(NAME honesty.switching_headline
-  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/eval/check_results.py
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_results.py
           ${_eval}/reduced_hug/out --methods B-BIP,BIP --sets switching
           --bbip-over-bip-max switching=0.7)
 set_tests_properties(honesty.switching_headline PROPERTIES LABELS "eval;honesty"

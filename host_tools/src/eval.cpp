@@ -13,15 +13,14 @@
 #include <set>
 #include <stdexcept>
 
+#include "bbip/fw/kinematics.hpp"
 #include "bbip/host/config.hpp"
 #include "bbip/host/dataset.hpp"
-#include "bbip/host/filter_options.hpp"
 #include "bbip/host/model.hpp"
 #include "bbip/host/promp.hpp"
 #include "bbip/host/replay.hpp"
 #include "bbip/host/train.hpp"
 #include "bbip/host/urdf_model.hpp"
-#include "bbip/kinematics.hpp"
 
 namespace bbip::host {
 namespace {
@@ -39,7 +38,7 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-// Controlled predictions per demo frame from a replay (ticks at 120 Hz from the first frame).
+// Controlled predictions per demo frame from a replay (its ticks run from the first frame).
 Eigen::MatrixXd frame_predictions(const ReplayResult& r, const Demo& d, Eigen::MatrixXd* probs) {
   const auto T = d.observed.rows();
   const auto dc = static_cast<Eigen::Index>(r.rows.front().controlled.size());
@@ -47,7 +46,7 @@ Eigen::MatrixXd frame_predictions(const ReplayResult& r, const Demo& d, Eigen::M
   Eigen::MatrixXd out(T, dc);
   if (probs != nullptr) probs->resize(T, nc);
   for (Eigen::Index f = 0; f < T; ++f) {
-    auto k = static_cast<long>(std::lround((d.t(f) - d.t(0)) * 120.0));
+    auto k = static_cast<long>(std::lround((d.t(f) - d.t(0)) / r.tick_period_s));
     k = std::clamp<long>(k, 0, static_cast<long>(r.rows.size()) - 1);
     const auto& row = r.rows[static_cast<std::size_t>(k)];
     for (Eigen::Index j = 0; j < dc; ++j)
@@ -110,60 +109,6 @@ std::string quote(const fs::path& p) {
     }
   }
   return out + "'";
-}
-
-// A `bbip` with firmware builds for these blobs compiled in (BBIP_EXTRA_MODELS): configured and
-// built from this source tree under <out>/firmware_build, release flags, the same FP policy.
-fs::path build_firmware_replay(const fs::path& out, const std::vector<fs::path>& blobs) {
-  const fs::path build = fs::absolute(out / "firmware_build");
-  std::string list;
-  for (const auto& b : blobs)
-    list += (list.empty() ? "" : ";") + fs::absolute(b).string();
-  const fs::path log = build / "build.log";
-  fs::create_directories(build);
-  std::printf("  no firmware build for these dimensions in this binary: building one in %s\n",
-              build.string().c_str());
-  const std::string cmd = "cmake -S " + quote(BBIP_SOURCE_DIR) + " -B " + quote(build) +
-                          " -G Ninja -DCMAKE_BUILD_TYPE=Release -DBBIP_BUILD_TESTS=OFF" + " " +
-                          quote("-DBBIP_EXTRA_MODELS=" + list) + " > " + quote(log) +
-                          " 2>&1 && cmake --build " + quote(build) + " --target bbip >> " +
-                          quote(log) + " 2>&1";
-  const auto t0 = Clock::now();
-  if (run_command(cmd) != 0) {
-    throw std::runtime_error("eval: building the firmware replay failed; see " + log.string());
-  }
-  std::printf("  built %s in %.0f s\n", (build / "bin/bbip").string().c_str(), seconds_since(t0));
-  return build / "bin/bbip";
-}
-
-// The firmware filter over the test demos by a separately built `bbip replay` (same code, other
-// compile-time dimensions); its replay files are read back.
-std::vector<ReplayResult> replay_by_subprocess(const fs::path& bbip, const fs::path& blob,
-                                               const std::vector<TestDemo>& tests,
-                                               const fs::path& dir, int controlled, int classes,
-                                               const fw::FilterConfig& fc) {
-  const fs::path in = dir / "in", outdir = dir / "out";
-  fs::remove_all(dir);
-  fs::create_directories(in);
-  for (std::size_t i = 0; i < tests.size(); ++i) {
-    fs::create_symlink(fs::absolute(tests[i].demo->path), in / (std::to_string(i) + ".csv"));
-  }
-  // Every filter option, so the subprocess runs the same configuration.
-  std::string opts;
-  for (const auto& a : filter_option_args(fc))
-    opts += " " + quote(a);
-  const std::string cmd = quote(bbip) + " replay --model " + quote(blob) + " --demo " + quote(in) +
-                          " --out " + quote(outdir) + opts + " > " + quote(dir / "replay.log") +
-                          " 2>&1";
-  if (run_command(cmd) != 0) {
-    throw std::runtime_error("eval: replay failed; see " + (dir / "replay.log").string());
-  }
-  std::vector<ReplayResult> res;
-  for (std::size_t i = 0; i < tests.size(); ++i) {
-    res.push_back(
-        read_replay_csv((outdir / (std::to_string(i) + ".csv")).string(), controlled, classes));
-  }
-  return res;
 }
 
 }  // namespace
@@ -231,7 +176,6 @@ int run_eval(const EvalOptions& opt) {
   // 3) Predictions per method and test demo.
   std::map<std::string, std::vector<Eigen::MatrixXd>> pred;
   std::vector<Eigen::MatrixXd> bbip_probs(tests.size());
-  fs::path replay_bin;
   const auto progress = [&tests](const std::string& m, std::size_t i, Clock::time_point since) {
     if ((i + 1) % 25 == 0 || i + 1 == tests.size()) {
       std::printf("  %-5s %zu/%zu demos (%.0f s)\n", m.c_str(), i + 1, tests.size(),
@@ -246,26 +190,15 @@ int run_eval(const EvalOptions& opt) {
     if (m == "B-BIP" || m == "B-BIP-paper" || m == "BIP") {
       const bool multi = m != "BIP";
       const auto& b = multi ? blob : blob_bip;
-      const TrainedModel& model = multi ? bbip_model : bip_model;
-      fw::FilterConfig fc;
-      fc.seed = opt.filter_seed;
+      fw::ControllerConfig cc;
+      cc.filter.seed = opt.filter_seed;
       if (m == "B-BIP-paper") {  // the paper's: per-frame LDA posterior, not smoothed
-        fc.class_evidence = fw::ClassEvidence::kLda;
-        fc.class_smoothing_ticks = 0.0f;
+        cc.filter.class_evidence = fw::ClassEvidence::kLda;
+        cc.filter.class_smoothing_ticks = 0.0f;
       }
-      // In this process when the dimensions are compiled in, else by a firmware build for them.
-      const auto engine = find_replay_engine(b, fc);
-      std::vector<ReplayResult> sub;
-      if (!engine) {
-        if (replay_bin.empty()) {
-          replay_bin = build_firmware_replay(opt.out, {models / "bbip.blob", models / "bip.blob"});
-        }
-        sub = replay_by_subprocess(replay_bin, models / (multi ? "bbip.blob" : "bip.blob"), tests,
-                                   opt.out / ("replay_" + m), model.controlled(), model.classes(),
-                                   fc);
-      }
+      const auto engine = make_replay_engine(b, cc);
       for (std::size_t i = 0; i < tests.size(); ++i) {
-        const ReplayResult r = engine ? engine->run(read_csv(tests[i].demo->path)) : sub[i];
+        const ReplayResult r = engine->run(read_csv(tests[i].demo->path));
         out[i] = frame_predictions(r, *tests[i].demo, m == "B-BIP" ? &bbip_probs[i] : nullptr);
         progress(m, i, tm);
       }

@@ -1,48 +1,20 @@
 #include "bbip/host/filter_options.hpp"
 
 #include <CLI/CLI.hpp>
-#include <cstddef>
-#include <cstdio>
 
 namespace bbip::host {
 
 namespace {
-
-// How many fields an aggregate has: the most initialisers it takes (each AnyField converts to
-// whatever its field is).
-struct AnyField {
-  template <typename T>
-  operator T() const;  // only named in requires-expressions, never called
-};
-template <typename T, typename... F>
-constexpr std::size_t aggregate_fields() {
-  if constexpr (requires { T{F{}..., AnyField{}}; }) {
-    return aggregate_fields<T, F..., AnyField>();
-  } else {
-    return sizeof...(F);
-  }
-}
-
-// Every field of FilterConfig is an option here and an argument below. A field added to
-// FilterConfig stops the build here: then add it to both, and to the round-trip test
-// (Eval.FilterOptionsRoundTrip).
-static_assert(aggregate_fields<fw::FilterConfig>() == 8,
-              "FilterConfig changed: update add_filter_options and filter_option_args");
 
 // The name of an evidence on the command line.
 const char* evidence_name(fw::ClassEvidence e) {
   return e == fw::ClassEvidence::kLda ? "lda" : "prior";
 }
 
-std::string number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
-
 }  // namespace
 
-void add_filter_options(CLI::App& cmd, fw::FilterConfig& fc) {
+void add_filter_options(CLI::App& cmd, fw::ControllerConfig& config) {
+  fw::FilterConfig& fc = config.filter;
   cmd.add_option("--lookahead", fc.phase_lookahead_ticks,
                  "phase look-ahead in ticks (actuator latency)")
       ->capture_default_str();
@@ -78,29 +50,10 @@ void add_filter_options(CLI::App& cmd, fw::FilterConfig& fc) {
                  "frames in that slope (least squares)")
       ->capture_default_str()
       ->check(CLI::Range(2, fw::kMaxSlopeFrames));
-  cmd.add_option("--max-observation", fc.max_abs_observation,
+  cmd.add_option("--max-observation", config.input.max_abs_observation,
                  "an observed value beyond +-this (m) is rejected as implausible")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-}
-
-std::vector<std::string> filter_option_args(const fw::FilterConfig& fc) {
-  return {"--lookahead",
-          number(static_cast<double>(fc.phase_lookahead_ticks)),
-          "--class-evidence",
-          evidence_name(fc.class_evidence),
-          "--seed",
-          std::to_string(fc.seed),
-          "--class-smoothing",
-          number(static_cast<double>(fc.class_smoothing_ticks)),
-          "--class-blends",
-          std::to_string(fc.class_blend_levels),
-          "--evidence-lookahead",
-          number(static_cast<double>(fc.evidence_lookahead_ticks)),
-          "--evidence-slope-frames",
-          std::to_string(fc.evidence_slope_frames),
-          "--max-observation",
-          number(static_cast<double>(fc.max_abs_observation))};
 }
 
 }  // namespace bbip::host

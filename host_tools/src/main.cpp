@@ -223,12 +223,12 @@ int run_codegen(const std::string& blob, const std::string& out, const std::stri
 
 struct ReplayArgs {
   std::string model, demo, out;
-  bbip::fw::FilterConfig filter;
+  bbip::fw::ControllerConfig controller;
 };
 
 int run_replay(const ReplayArgs& a) {
   namespace fs = std::filesystem;
-  const auto engine = make_replay_engine(read_file_bytes(a.model), a.filter);
+  const auto engine = make_replay_engine(read_file_bytes(a.model), a.controller);
   std::vector<fs::path> demos;
   const bool dir = fs::is_directory(a.demo);
   if (dir) {
@@ -241,7 +241,8 @@ int run_replay(const ReplayArgs& a) {
     demos.push_back(a.demo);
   }
   if (demos.empty()) throw std::runtime_error(a.demo + ": no .csv demos");
-  std::printf("bbip replay: firmware %s, %zu demo(s)\n", engine->model_name(), demos.size());
+  std::printf("bbip replay: firmware %s, %zu demo(s)\n", engine->model_name().c_str(),
+              demos.size());
   double mse_sum = 0;
   int with_truth = 0;
   for (const auto& p : demos) {
@@ -335,11 +336,10 @@ int main(int argc, char** argv) {
 
   ReplayArgs rp;
   auto* r = app.add_subcommand("replay", "run the firmware filter over recorded demos (120 Hz)");
-  r->add_option("--model", rp.model, "model blob (dimensions of a compiled-in firmware build)")
-      ->required();
+  r->add_option("--model", rp.model, "model blob")->required();
   r->add_option("--demo", rp.demo, "a demo CSV, or a directory of them")->required();
   r->add_option("--out", rp.out, "predictions CSV (a directory when --demo is one)")->required();
-  bbip::host::add_filter_options(*r, rp.filter);
+  bbip::host::add_filter_options(*r, rp.controller);
 
   EvalOptions ev;
   auto* ev_cmd = app.add_subcommand(

@@ -1,62 +1,148 @@
-// The models compiled into the host tools, and the replay CSV writer.
+// The replay harness (replay.hpp) and its CSV writer.
 #include "bbip/host/replay.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <stdexcept>
 
+#include "bbip/fw/shape.hpp"
 #include "bbip/host/model.hpp"
-#include "bbip/host/replay_engine.hpp"
-#include "bbip/model/hug_default/model_dims.hpp"
-#include "bbip/model/hug_default_bip/model_dims.hpp"
-#include "replay_models.hpp"
 
 namespace bbip::host {
 
-std::vector<std::string> compiled_models() {
-  std::vector<std::string> out = {describe<model::hug_default::Dims>("hug_default"),
-                                  describe<model::hug_default_bip::Dims>("hug_default_bip")};
-  for (auto& m : extra_models())
-    out.push_back(std::move(m));
+namespace {
+
+// The capacities of the replay's controller: classes, observed, controlled, basis, members,
+// state (at most 2 + (32 + 32) x 32 = 2050). About 18 MB of floats, on the heap.
+using ReplayShape = fw::CapacityShape<16, 32, 32, 32, 2048, 2050>;
+using ReplayController = fw::Controller<ReplayShape, float>;
+
+std::vector<std::string> strings(const blob::StringsView& v, std::uint32_t first,
+                                 std::uint32_t count) {
+  std::vector<std::string> out;
+  for (std::uint32_t i = 0; i < count; ++i)
+    out.emplace_back(v.at(first + i));
   return out;
 }
 
-namespace {
+class ControllerReplay final : public ReplayEngine {
+ public:
+  ControllerReplay(const std::vector<std::uint8_t>& blob, const fw::ControllerConfig& cfg)
+      : blob_(blob), controller_(std::make_unique<ReplayController>()) {
+    const blob::Status st = controller_->init(blob_.data(), blob_.size(), cfg);
+    if (st != blob::Status::kOk) {
+      throw std::runtime_error(std::string("firmware: ") + blob::status_name(st) + ": " +
+                               blob::status_message(st));
+    }
+    const blob::ModelView& v = controller_->filter().model();
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "model %08x (%u class%s, %u members, %u+%u DoFs, %u basis)",
+                  v.model_id, v.dims.classes, v.dims.classes == 1 ? "" : "es", v.dims.members,
+                  v.dims.observed, v.dims.controlled, v.dims.basis);
+    name_ = buf;
+    classes_ = strings(v.class_names, 0, v.dims.classes);
+    observed_ = strings(v.dof_names, 0, v.dims.observed);
+    controlled_ = strings(v.dof_names, v.dims.observed, v.dims.controlled);
+  }
+  std::string model_name() const override { return name_; }
+  std::vector<std::string> observed_names() const override { return observed_; }
+  std::vector<std::string> controlled_names() const override { return controlled_; }
+  std::vector<std::string> class_names() const override { return classes_; }
 
-bool find_engine(const blob::ModelView& v, const std::vector<std::uint8_t>& blob,
-                 const fw::FilterConfig& config, std::unique_ptr<ReplayEngine>* out) {
-  return try_engine<model::hug_default::Dims>("hug_default", v, blob, config, out) ||
-         try_engine<model::hug_default_bip::Dims>("hug_default_bip", v, blob, config, out) ||
-         try_extra_engines(v, blob, config, out);
-}
+  ReplayResult run(const CsvTable& demo, double rate_hz) override {
+    const Demo d = select_columns(demo, {observed_, {}}, "");
+    std::vector<int> truth_cols;
+    bool has_truth = true;
+    for (const auto& n : controlled_) {
+      truth_cols.push_back(demo.column(n));
+      has_truth = has_truth && truth_cols.back() >= 0;
+    }
+    controller_->reset();
+    const fw::TickCounters before = controller_->counters();
+    ReplayResult res;
+    const double t0 = d.t(0), t_end = d.t(d.t.size() - 1), period = 1.0 / rate_hz;
+    res.tick_period_s = period;
+    // The tick nearest the last frame: timestamps written with 6 decimals fall short of whole
+    // periods by up to 4e-5 ticks, so flooring would drop the last frame.
+    const auto ticks = static_cast<Eigen::Index>(std::lround((t_end - t0) / period)) + 1;
+    Eigen::Index frame = 0;
+    double se = 0.0;
+    std::size_t n_se = 0;
+    const auto no = static_cast<Eigen::Index>(observed_.size());
+    const auto nc = controlled_.size(), ncls = classes_.size();
+    std::vector<float> y(observed_.size());
+    ReplayController::Output out;
+    for (Eigen::Index k = 0; k < ticks; ++k) {
+      const double t = t0 + static_cast<double>(k) * period;
+      while (frame + 1 < d.t.size() && d.t(frame + 1) <= t + 0.5 * period)
+        ++frame;
+      const bool have = std::abs(d.t(frame) - t) < 0.5 * period;
+      if (have) {
+        for (Eigen::Index i = 0; i < no; ++i)
+          y[static_cast<std::size_t>(i)] = static_cast<float>(d.observed(frame, i));
+      }
+      ReplayRow row;
+      row.t = t;
+      row.status = controller_->tick(have ? y.data() : nullptr, &out);
+      row.controlled.assign(out.controlled.begin(), out.controlled.begin() + static_cast<long>(nc));
+      row.class_probability.assign(out.class_probability.begin(),
+                                   out.class_probability.begin() + static_cast<long>(ncls));
+      row.phase = out.phase;
+      row.phase_velocity = out.phase_velocity;
+      row.phase_spread = out.phase_spread;
+      row.has_truth = have && has_truth;
+      if (row.has_truth) {
+        for (std::size_t j = 0; j < nc; ++j) {
+          const double e = row.controlled[j] - demo.values(frame, truth_cols[j]);
+          se += e * e;
+          ++n_se;
+        }
+      }
+      res.rows.push_back(std::move(row));
+    }
+    if (n_se > 0) res.mse = se / static_cast<double>(n_se);
+    const fw::TickCounters& after = controller_->counters();
+    res.counters.ticks = after.ticks - before.ticks;
+    res.counters.updates = after.updates - before.updates;
+    res.counters.predict_only = after.predict_only - before.predict_only;
+    res.counters.rejected_non_finite = after.rejected_non_finite - before.rejected_non_finite;
+    res.counters.rejected_implausible = after.rejected_implausible - before.rejected_implausible;
+    res.counters.state_faults = after.state_faults - before.state_faults;
+    return res;
+  }
+
+ private:
+  std::vector<std::uint8_t> blob_;  // the controller reads its prior from here (as from flash)
+  std::unique_ptr<ReplayController> controller_;
+  std::string name_;
+  std::vector<std::string> classes_, observed_, controlled_;
+};
 
 }  // namespace
 
-bool has_replay_engine(const std::vector<std::uint8_t>& blob) {
-  return find_engine(verify_or_throw(blob, "model"), blob, fw::FilterConfig{}, nullptr);
-}
-
-std::unique_ptr<ReplayEngine> find_replay_engine(const std::vector<std::uint8_t>& blob,
-                                                 const fw::FilterConfig& config) {
-  std::unique_ptr<ReplayEngine> e;
-  find_engine(verify_or_throw(blob, "model"), blob, config, &e);
-  return e;
+std::string replay_capacity() {
+  char buf[160];
+  std::snprintf(buf, sizeof buf,
+                "%d classes, %d observed and %d controlled DoFs, %d basis, %d members, state %d",
+                ReplayShape::kMaxClasses, ReplayShape::kMaxObserved, ReplayShape::kMaxControlled,
+                ReplayShape::kMaxBasis, ReplayShape::kMaxMembers, ReplayShape::kMaxState);
+  return buf;
 }
 
 std::unique_ptr<ReplayEngine> make_replay_engine(const std::vector<std::uint8_t>& blob,
-                                                 const fw::FilterConfig& config) {
+                                                 const fw::ControllerConfig& config) {
   const blob::ModelView v = verify_or_throw(blob, "model");
-  std::unique_ptr<ReplayEngine> e;
-  if (find_engine(v, blob, config, &e)) return e;
-  const blob::Dims& d = v.dims;
-  std::string list;
-  for (const auto& m : compiled_models())
-    list += "\n  " + m;
-  throw std::runtime_error("no firmware build for this model's dimensions (" +
-                           std::to_string(d.classes) + " classes, " + std::to_string(d.members) +
-                           " members, " + std::to_string(d.observed) + "+" +
-                           std::to_string(d.controlled) + " DoFs); compiled in:" + list +
-                           "\nbuild one with bbip_add_model() (codegen/BbipModel.cmake) or "
-                           "-DBBIP_EXTRA_MODELS=<blob> (bbip eval does this itself)");
+  if (!ReplayShape::fits(v.dims, v.members_per_class)) {
+    const blob::Dims& d = v.dims;
+    throw std::runtime_error("model: larger than the replay takes (" + std::to_string(d.classes) +
+                             " classes, " + std::to_string(d.observed) + "+" +
+                             std::to_string(d.controlled) + " DoFs, " + std::to_string(d.basis) +
+                             " basis, " + std::to_string(d.members) +
+                             " members); the replay takes up to " + replay_capacity() +
+                             " (ReplayShape in host_tools/src/replay.cpp)");
+  }
+  return std::make_unique<ControllerReplay>(blob, config);
 }
 
 void write_replay_csv(const std::string& path, const ReplayEngine& engine, const ReplayResult& r) {
@@ -89,32 +175,6 @@ void write_replay_csv(const std::string& path, const ReplayEngine& engine, const
     out << "," << static_cast<int>(row.status) << "\n";
   }
   if (!out) throw std::runtime_error(path + ": write failed");
-}
-
-ReplayResult read_replay_csv(const std::string& path, int controlled, int classes) {
-  const CsvTable t = read_csv(path);
-  const Eigen::Index width = Eigen::Index{5} + controlled + classes;  // t, Dc, 3 phase, C, status
-  if (t.values.cols() != width) {
-    throw DataError(path, 1, 0,
-                    "a replay file for " + std::to_string(controlled) + " controlled DoFs and " +
-                        std::to_string(classes) + " classes has " + std::to_string(width) +
-                        " columns, this one " + std::to_string(t.values.cols()));
-  }
-  ReplayResult r;
-  for (Eigen::Index k = 0; k < t.values.rows(); ++k) {
-    ReplayRow row;
-    row.t = t.values(k, 0);
-    for (int j = 0; j < controlled; ++j)
-      row.controlled.push_back(t.values(k, 1 + j));
-    row.phase = t.values(k, 1 + controlled);
-    row.phase_velocity = t.values(k, 2 + controlled);
-    row.phase_spread = t.values(k, 3 + controlled);
-    for (int c = 0; c < classes; ++c)
-      row.class_probability.push_back(t.values(k, 4 + controlled + c));
-    row.status = static_cast<fw::TickStatus>(static_cast<int>(t.values(k, width - 1)));
-    r.rows.push_back(std::move(row));
-  }
-  return r;
 }
 
 }  // namespace bbip::host

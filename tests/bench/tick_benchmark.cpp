@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "bbip/blended_filter.hpp"
+#include "bbip/fw/controller.hpp"
 #include "bbip/model/hug_default/model_dims.hpp"
 
 namespace {
@@ -50,7 +50,7 @@ std::vector<std::uint8_t> blob_copy(const std::uint8_t* blob, std::size_t size) 
 
 template <typename Dims>
 void BM_Tick(benchmark::State& state, const std::uint8_t* blob_bytes, std::size_t size) {
-  using Filter = bbip::fw::BlendedFilter<Dims, float>;
+  using Filter = bbip::fw::Controller<bbip::fw::ExactShape<Dims>, float>;
   auto f = std::make_unique<Filter>();
   const std::vector<std::uint8_t> blob = blob_copy(blob_bytes, size);
   if (f->init(blob.data(), blob.size(), {}) != bbip::blob::Status::kOk) {

@@ -1,5 +1,5 @@
 #include "bbip/detmath.hpp"
-#include "bbip/rng.hpp"
+#include "bbip/fw/rng.hpp"
 
 #include <gtest/gtest.h>
 
@@ -111,18 +111,21 @@ TEST(Detmath, LogWithinOneUlpAndSpecialValues) {
     worst = std::max(worst, ulp_distance(bbip::detmath::log(x), logl(static_cast<long double>(x))));
   }
   std::printf("max ulp error: log %lld\n", static_cast<long long>(worst));
-  EXPECT_LE(worst, 2);  // measured 2 (the e ln2 + log m sum rounds twice); log feeds Box-Muller only
+  EXPECT_LE(worst,
+            2);  // measured 2 (the e ln2 + log m sum rounds twice); log feeds Box-Muller only
   double worst_f = 0;
   for (int i = 1; i <= 100000; ++i) {
     const float x = static_cast<float>(i) * 1e-4f;
-    worst_f = std::max(worst_f, std::abs(static_cast<double>(bbip::detmath::log(x)) - std::log(static_cast<double>(x))) /
+    worst_f = std::max(worst_f, std::abs(static_cast<double>(bbip::detmath::log(x)) -
+                                         std::log(static_cast<double>(x))) /
                                     std::max(1e-3, std::abs(std::log(static_cast<double>(x)))));
   }
   EXPECT_LT(worst_f, 3e-7);
   EXPECT_EQ(bbip::detmath::log(1.0), 0.0);
   EXPECT_EQ(bbip::detmath::log(0.0), -std::numeric_limits<double>::infinity());
   EXPECT_TRUE(std::isnan(bbip::detmath::log(-1.0)));
-  EXPECT_EQ(bbip::detmath::log(std::numeric_limits<double>::infinity()), std::numeric_limits<double>::infinity());
+  EXPECT_EQ(bbip::detmath::log(std::numeric_limits<double>::infinity()),
+            std::numeric_limits<double>::infinity());
 }
 
 TEST(Rng, SeededAndReproducible) {

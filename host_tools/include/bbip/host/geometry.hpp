@@ -3,7 +3,7 @@
 // oracle for the firmware's libccd capsule checks.
 #pragma once
 
-#include "bbip/kinematics.hpp"
+#include "bbip/fw/kinematics.hpp"
 
 namespace bbip::host {
 

@@ -1,5 +1,7 @@
-// bbip replay: the firmware's filter driven from recorded demos with a simulated 120 Hz clock.
-// One implementation, two drivers: this runs BlendedFilter<Dims, float> exactly as the board does.
+// bbip replay: the firmware's controller tick driven from recorded demos with a simulated clock.
+// One implementation, two drivers: this runs fw::Controller exactly as the board does, in a
+// capacity shape (firmware/include/bbip/fw/shape.hpp) that takes a model of any dimensions up
+// to replay_capacity() with no build at run time.
 #pragma once
 
 #include <cstdint>
@@ -7,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "bbip/blended_filter.hpp"
+#include "bbip/fw/controller.hpp"
 #include "bbip/host/dataset.hpp"
 
 namespace bbip::host {
@@ -24,34 +26,30 @@ struct ReplayRow {
 struct ReplayResult {
   std::vector<ReplayRow> rows;
   double mse = -1;  // over ticks with a frame and all controlled DoFs; -1 without ground truth
-  fw::FilterCounters counters;
+  double tick_period_s = 0;  // rows[k].t = rows[0].t + k x this
+  fw::TickCounters counters;
 };
 
-// The firmware filter for one compiled-in model, behind a type-erased interface.
+// The firmware controller loaded with one model.
 class ReplayEngine {
  public:
   virtual ~ReplayEngine() = default;
-  virtual const char* model_name() const = 0;
+  // "model 1a2b3c4d (3 classes, 520 members, 9+14 DoFs, 9 basis)"
+  virtual std::string model_name() const = 0;
   virtual std::vector<std::string> observed_names() const = 0;
   virtual std::vector<std::string> controlled_names() const = 0;
   virtual std::vector<std::string> class_names() const = 0;
   // Replays one recorded demo from the prior. Ticks run every 1/rate_hz from the first frame's
   // time; a tick with no frame within half a period is a predict-only tick.
-  virtual ReplayResult run(const CsvTable& demo, double rate_hz = 120.0) = 0;
+  virtual ReplayResult run(const CsvTable& demo, double rate_hz = fw::kTickRateHz) = 0;
 };
 
-// Loads `blob` into the firmware build whose compile-time dimensions match it (the models
-// compiled into this binary with bbip_add_model). Throws with the verifier's status if none fits.
+// Loads `blob` into the firmware controller. Throws with the verifier's status if it does not
+// verify, and names the capacities if it is larger than they are.
 std::unique_ptr<ReplayEngine> make_replay_engine(const std::vector<std::uint8_t>& blob,
-                                                 const fw::FilterConfig& config);
-std::vector<std::string> compiled_models();
-// Whether make_replay_engine() would find a firmware build for this blob (none is made).
-bool has_replay_engine(const std::vector<std::uint8_t>& blob);
-// The same lookup as make_replay_engine(), but null when no build fits (the blob must verify).
-std::unique_ptr<ReplayEngine> find_replay_engine(const std::vector<std::uint8_t>& blob,
-                                                 const fw::FilterConfig& config);
-// Reads a file written by write_replay_csv back (controlled, phase, class probabilities, status).
-ReplayResult read_replay_csv(const std::string& path, int controlled, int classes);  // "name (C classes, E members, Do+Dc DoFs)"
+                                                 const fw::ControllerConfig& config);
+// The largest model the replay takes, e.g. "16 classes, 32+32 DoFs, 32 basis, 2048 members".
+std::string replay_capacity();
 
 void write_replay_csv(const std::string& path, const ReplayEngine& engine, const ReplayResult& r);
 

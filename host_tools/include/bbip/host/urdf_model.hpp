@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "bbip/kinematics.hpp"
+#include "bbip/fw/kinematics.hpp"
 
 namespace bbip::host {
 

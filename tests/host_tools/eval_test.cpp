@@ -1,10 +1,8 @@
-// The evaluator's parts: the ProMP baseline, the replay file round trip, and the firmware build
-// path for models whose dimensions are not compiled in.
+// The evaluator's parts: the ProMP baseline, and the replay harness on models of any dimensions.
 #include <gtest/gtest.h>
 
 #include <CLI/CLI.hpp>
 
-#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -94,37 +92,12 @@ TEST(Promp, RejectsBadInput) {
   EXPECT_THROW(promp.predict(d), std::runtime_error);
 }
 
-// A replay file read back gives the same numbers as the replay that wrote it.
-TEST(ReplayCsv, RoundTrip) {
-  const auto dir = scratch("roundtrip");
-  const auto blob = read_file_bytes(BBIP_SOURCE_DIR "/codegen/models/hug_default.blob");
-  const auto engine = make_replay_engine(blob, bbip::fw::FilterConfig{});
-  const CsvTable demo =
-      read_csv(BBIP_SOURCE_DIR "/tests/golden/left_high_to_right_high_s01_d01.csv");
-  const ReplayResult r = engine->run(demo);
-  write_replay_csv((dir / "r.csv").string(), *engine, r);
-  const ReplayResult back = read_replay_csv((dir / "r.csv").string(), 14, 3);
-  ASSERT_EQ(back.rows.size(), r.rows.size());
-  for (std::size_t k = 0; k < r.rows.size(); ++k) {
-    for (std::size_t j = 0; j < 14; ++j) {
-      ASSERT_EQ(static_cast<float>(back.rows[k].controlled[j]),
-                static_cast<float>(r.rows[k].controlled[j]));
-    }
-    for (std::size_t c = 0; c < 3; ++c) {
-      ASSERT_EQ(static_cast<float>(back.rows[k].class_probability[c]),
-                static_cast<float>(r.rows[k].class_probability[c]));
-    }
-    ASSERT_EQ(back.rows[k].status, r.rows[k].status);
-  }
-  EXPECT_THROW(read_replay_csv((dir / "r.csv").string(), 13, 3), DataError);
-}
-
 // Every frame of a demo reaches the filter, also when its timestamps are written to 6 decimals
 // (t = 2.433333 for frame 292 is 0.99996 ticks short of 292 periods: flooring dropped the last
 // frame of a third of the default demos).
 TEST(ReplayEngine, FeedsEveryFrameOfADemoWithRoundedTimestamps) {
   const auto blob = read_file_bytes(BBIP_SOURCE_DIR "/codegen/models/hug_default.blob");
-  const auto engine = make_replay_engine(blob, bbip::fw::FilterConfig{});
+  const auto engine = make_replay_engine(blob, bbip::fw::ControllerConfig{});
   CsvTable demo = read_csv(BBIP_SOURCE_DIR "/tests/golden/left_high_to_right_high_s01_d01.csv");
   ASSERT_GT(demo.values.rows(), 293);
   for (const Eigen::Index frames : {Eigen::Index{293}, Eigen::Index{121}, Eigen::Index{2}}) {
@@ -139,9 +112,9 @@ TEST(ReplayEngine, FeedsEveryFrameOfADemoWithRoundedTimestamps) {
   }
 }
 
-TEST(ReplayEngine, KnowsWhichDimensionsAreCompiledIn) {
-  EXPECT_TRUE(
-      has_replay_engine(read_file_bytes(BBIP_SOURCE_DIR "/codegen/models/hug_default.blob")));
+// A model of other dimensions (2 classes, 2+3 DoFs, 5 basis) replays in the same binary, with
+// names and sizes from its blob.
+TEST(ReplayEngine, ReplaysAModelOfAnyDimensions) {
   const auto dir = scratch("dims");
   const Toy t = toy(dir, 2);
   Config cfg;
@@ -150,46 +123,52 @@ TEST(ReplayEngine, KnowsWhichDimensionsAreCompiledIn) {
   cfg.train.basis_width = 0.03;
   TrainReport rep;
   const auto model = train(t.data, cfg, {}, &rep);
-  EXPECT_FALSE(has_replay_engine(model.to_blob()));
+  const auto engine = make_replay_engine(model.to_blob(), bbip::fw::ControllerConfig{});
+  EXPECT_EQ(engine->controlled_names(), (std::vector<std::string>{"c0", "c1", "c2"}));
+  EXPECT_EQ(engine->class_names().size(), 2u);
+  const ReplayResult r = engine->run(read_csv(t.demos[0]->path));
+  ASSERT_EQ(r.rows.size(), static_cast<std::size_t>(t.demos[0]->t.size()));
+  EXPECT_EQ(r.counters.updates, r.rows.size());
+  EXPECT_EQ(r.rows.back().controlled.size(), 3u);
+  EXPECT_LT(r.mse, 1e-2);
 }
 
-// The subprocess replay (models of other dimensions) gets the evaluator's whole filter
-// configuration: every field, each set away from its default, written as arguments and parsed
-// back by the replay's own options comes back equal.
-TEST(Eval, FilterOptionsRoundTrip) {
-  bbip::fw::FilterConfig want;
-  want.seed = 12345678901234ull;
-  want.phase_lookahead_ticks = 2.5f;
-  want.class_evidence = bbip::fw::ClassEvidence::kLda;
-  want.class_smoothing_ticks = 1.0f / 3.0f;
-  want.class_blend_levels = 5;
-  want.evidence_lookahead_ticks = 17.25f;
-  want.evidence_slope_frames = 9;
-  want.max_abs_observation = 3.1f;
+// A model larger than the replay's capacities is refused with them named, not loaded.
+TEST(ReplayEngine, RefusesAModelBeyondItsCapacities) {
+  const auto dir = scratch("too_big");
+  const Toy t = toy(dir, 2);
+  Config cfg;
+  cfg.columns = {{"o0", "o1"}, {"c0", "c1", "c2"}};
+  cfg.train.basis_count = 40;
+  cfg.train.basis_width = 0.001;
+  TrainReport rep;
+  const auto model = train(t.data, cfg, {}, &rep);
+  try {
+    make_replay_engine(model.to_blob(), bbip::fw::ControllerConfig{});
+    FAIL() << "a 40-basis model loaded";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("larger than the replay takes"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find(replay_capacity()), std::string::npos) << e.what();
+  }
+}
+
+// The evidence name is read in any case; another name is an error.
+TEST(ReplayOptions, ClassEvidenceNames) {
   CLI::App app;
-  bbip::fw::FilterConfig got;
-  add_filter_options(app, got);
-  std::vector<std::string> args = filter_option_args(want);
-  std::reverse(args.begin(), args.end());  // CLI11 takes them last first
-  ASSERT_NO_THROW(app.parse(args));
-  EXPECT_EQ(got.seed, want.seed);
-  EXPECT_EQ(got.phase_lookahead_ticks, want.phase_lookahead_ticks);
-  EXPECT_EQ(got.class_evidence, want.class_evidence);
-  EXPECT_EQ(got.class_smoothing_ticks, want.class_smoothing_ticks);
-  EXPECT_EQ(got.class_blend_levels, want.class_blend_levels);
-  EXPECT_EQ(got.evidence_lookahead_ticks, want.evidence_lookahead_ticks);
-  EXPECT_EQ(got.evidence_slope_frames, want.evidence_slope_frames);
-  EXPECT_EQ(got.max_abs_observation, want.max_abs_observation);
-  // The evidence name is read in any case; another name is an error.
+  bbip::fw::ControllerConfig upper;
+  add_filter_options(app, upper);
+  ASSERT_NO_THROW(app.parse("--class-evidence LDA", false));
+  EXPECT_EQ(upper.filter.class_evidence, bbip::fw::ClassEvidence::kLda);
   CLI::App app2;
-  bbip::fw::FilterConfig upper;
-  add_filter_options(app2, upper);
-  ASSERT_NO_THROW(app2.parse("--class-evidence LDA", false));
-  EXPECT_EQ(upper.class_evidence, bbip::fw::ClassEvidence::kLda);
+  bbip::fw::ControllerConfig bad;
+  add_filter_options(app2, bad);
+  EXPECT_THROW(app2.parse("--class-evidence foo", false), CLI::ValidationError);
   CLI::App app3;
-  bbip::fw::FilterConfig bad;
-  add_filter_options(app3, bad);
-  EXPECT_THROW(app3.parse("--class-evidence foo", false), CLI::ValidationError);
+  bbip::fw::ControllerConfig limit;
+  add_filter_options(app3, limit);
+  ASSERT_NO_THROW(app3.parse("--max-observation 3.5", false));
+  EXPECT_EQ(limit.input.max_abs_observation, 3.5f);
 }
 
 }  // namespace

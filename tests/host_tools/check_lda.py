@@ -2,7 +2,7 @@
 """Cross-check bbip's reduced-rank LDA against scikit-learn's LinearDiscriminantAnalysis.
 
 Usage: check_lda.py DIR
-DIR holds (written by tests/host/train_test.cpp):
+DIR holds (written by tests/host_tools/train_test.cpp):
   frames.csv   label,x0,...   training frames
   priors.csv   one prior per line
   query.csv    x0,...         frames to score

@@ -1,4 +1,4 @@
-// The B-BIP runtime on the default model: init checks, input handling, determinism, precision.
+// The controller tick on the default model: init checks, input handling, determinism, precision.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,7 +8,7 @@
 #include <memory>
 #include <vector>
 
-#include "bbip/blended_filter.hpp"
+#include "bbip/fw/controller.hpp"
 #include "bbip/host/dataset.hpp"
 #include "bbip/host/model.hpp"
 #include "bbip/model/hug_default/model_dims.hpp"
@@ -18,8 +18,8 @@ namespace {
 
 using Dims = bbip::model::hug_default::Dims;
 using BipDims = bbip::model::hug_default_bip::Dims;
-using Filter = bbip::fw::BlendedFilter<Dims, float>;
-using FilterD = bbip::fw::BlendedFilter<Dims, double>;
+using Filter = bbip::fw::Controller<bbip::fw::ExactShape<Dims>, float>;
+using FilterD = bbip::fw::Controller<bbip::fw::ExactShape<Dims>, double>;
 using bbip::fw::TickStatus;
 namespace blob = bbip::blob;
 
@@ -46,7 +46,7 @@ bbip::host::TrainedModel default_model() {
 }
 
 template <typename F>
-std::unique_ptr<F> make(const bbip::fw::FilterConfig& cfg = {}) {
+std::unique_ptr<F> make(const bbip::fw::ControllerConfig& cfg = {}) {
   auto f = std::make_unique<F>();
   EXPECT_EQ(f->init(kBlob, kBlobSize, cfg), blob::Status::kOk);
   return f;
@@ -95,8 +95,8 @@ TEST(Runtime, RepeatedRunsAreBitIdentical) {
   run<Filter, float>(*a, oc);
   EXPECT_EQ(std::memcmp(oa.data(), oc.data(), oa.size() * sizeof(Filter::Output)), 0);
   // Another seed draws other noise.
-  bbip::fw::FilterConfig cfg;
-  cfg.seed = 2;
+  bbip::fw::ControllerConfig cfg;
+  cfg.filter.seed = 2;
   auto d = make<Filter>(cfg);
   std::vector<Filter::Output> od;
   run<Filter, float>(*d, od);
@@ -159,7 +159,9 @@ TEST(Runtime, BadObservationsAreRejectedAndNeverReachTheState) {
     EXPECT_EQ(b->tick(nullptr, &ob), TickStatus::kPredictOnly);
     EXPECT_EQ(std::memcmp(&oa, &ob, sizeof oa), 0);
     for (int j = 0; j < Dims::kMembers; j += 37) {
-      EXPECT_EQ(std::memcmp(a->member(j), b->member(j), sizeof(float) * Dims::kState), 0);
+      EXPECT_EQ(
+          std::memcmp(a->filter().member(j), b->filter().member(j), sizeof(float) * Dims::kState),
+          0);
     }
     const auto& c = a->counters();
     EXPECT_EQ(c.rejected_non_finite + c.rejected_implausible, 1u);
@@ -169,8 +171,8 @@ TEST(Runtime, BadObservationsAreRejectedAndNeverReachTheState) {
 TEST(Runtime, NumericalBlowUpIsDetectedAndReset) {
   // Let absurd values through the plausibility gate: the filter must notice the non-finite
   // numbers, reset to the prior and report it, never output NaN.
-  bbip::fw::FilterConfig cfg;
-  cfg.max_abs_observation = 3e38f;
+  bbip::fw::ControllerConfig cfg;
+  cfg.input.max_abs_observation = 3e38f;
   auto f = make<Filter>(cfg);
   float y[Dims::kObserved];
   for (int k = 0; k < Dims::kObserved; ++k)
@@ -206,12 +208,12 @@ TEST(Runtime, ClassProbabilitiesFollowTheSwitch) {
 }
 
 TEST(Runtime, PlainBipIsTheOneClassCaseOfTheSameCode) {
-  auto f = std::make_unique<bbip::fw::BlendedFilter<BipDims, float>>();
+  auto f = std::make_unique<bbip::fw::Controller<bbip::fw::ExactShape<BipDims>, float>>();
   ASSERT_EQ(
       f->init(bbip::model::hug_default_bip::kBlob, bbip::model::hug_default_bip::kBlobSize, {}),
       blob::Status::kOk);
   float y[BipDims::kObserved];
-  bbip::fw::BlendedFilter<BipDims, float>::Output o;
+  bbip::fw::Controller<bbip::fw::ExactShape<BipDims>, float>::Output o;
   for (Eigen::Index i = 0; i < demo().observed.rows(); ++i) {
     for (int k = 0; k < BipDims::kObserved; ++k)
       y[k] = static_cast<float>(demo().observed(i, k));
@@ -284,11 +286,11 @@ TEST(Runtime, ClassSmoothingBoundsTheChangePerTick) {
     return m;
   };
   std::vector<Filter::Output> sharp, smooth;
-  bbip::fw::FilterConfig none;
-  none.class_smoothing_ticks = 0.0f;
+  bbip::fw::ControllerConfig none;
+  none.filter.class_smoothing_ticks = 0.0f;
   run<Filter, float>(*make<Filter>(none), sharp);
-  bbip::fw::FilterConfig cfg;
-  cfg.class_smoothing_ticks = 6.0f;
+  bbip::fw::ControllerConfig cfg;
+  cfg.filter.class_smoothing_ticks = 6.0f;
   run<Filter, float>(*make<Filter>(cfg), smooth);
   const double a = 1.0 - std::exp(-1.0 / 6.0);
   std::printf(

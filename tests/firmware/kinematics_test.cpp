@@ -11,8 +11,8 @@
 #include <random>
 
 #include "../tools/scratch_dir.hpp"
+#include "bbip/fw/kinematics.hpp"
 #include "bbip/host/urdf_model.hpp"
-#include "bbip/kinematics.hpp"
 
 namespace {
 

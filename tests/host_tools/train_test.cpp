@@ -121,7 +121,7 @@ TEST(Train, LdaMatchesScikitLearn) {
     }
   }
   const std::string cmd = "/usr/bin/python3 " + std::string(BBIP_SOURCE_DIR) +
-                          "/tests/python/check_lda.py " + dir.path().string();
+                          "/tests/host_tools/check_lda.py " + dir.path().string();
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
 }
 

@@ -12,7 +12,7 @@
 #include <memory>
 #include <new>
 
-#include "bbip/blended_filter.hpp"
+#include "bbip/fw/controller.hpp"
 #include "bbip/model/hug_default/model_dims.hpp"
 
 // This file replaces the allocators and calls each of them: manual memory management is its point.
@@ -154,7 +154,7 @@ void operator delete[](void* p, std::size_t) noexcept {
 namespace {
 
 using Dims = bbip::model::hug_default::Dims;
-using Filter = bbip::fw::BlendedFilter<Dims, float>;
+using Filter = bbip::fw::Controller<bbip::fw::ExactShape<Dims>, float>;
 
 // Static storage, as on the board.
 Filter g_filter;

@@ -7,7 +7,7 @@
 #include <memory>
 #include <vector>
 
-#include "bbip/blended_filter.hpp"
+#include "bbip/fw/blended_filter.hpp"
 #include "bbip/host/dataset.hpp"
 #include "bbip/host/model.hpp"
 #include "bbip/model/toy/model_dims.hpp"
@@ -19,7 +19,7 @@ namespace {
 constexpr float kToyLookahead = 5.0f;
 
 using Dims = bbip::model::toy::Dims;
-using Filter = bbip::fw::BlendedFilter<Dims, float>;
+using Filter = bbip::fw::BlendedFilter<bbip::fw::ExactShape<Dims>, float>;
 
 // The compiled-in toy model, verified, as a host model the tests can change and write back.
 bbip::host::TrainedModel toy_model() {

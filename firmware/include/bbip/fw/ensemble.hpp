@@ -1,0 +1,76 @@
+// The ensemble: one sub-ensemble of members per class, each member a state (phase, phase
+// velocity, the weights of every DoF; blob::state), and the predict step (paper Sec. III-B).
+//
+// Members are rows (member-major, each member's state contiguous), so the big products of the
+// update run over contiguous state with serial sums over members: vectorisable across the state
+// and bit-identical on every SIMD width (DESIGN.md section 8).
+#pragma once
+
+#include <cstdint>
+
+#include "bbip/blob/format.hpp"
+#include "bbip/blob/verify.hpp"
+#include "bbip/detmath.hpp"
+#include "bbip/fw/gaussian.hpp"
+#include "bbip/fw/rng.hpp"
+
+namespace bbip::fw {
+
+template <typename Shape, typename Scalar>
+class Ensemble {
+ public:
+  static constexpr int kPhase = blob::state::kPhase;
+  static constexpr int kVelocity = blob::state::kPhaseVelocity;
+
+  void load(const Shape& sh, const blob::ModelView& view) {
+    // Q = q [[1/4, 1/2], [1/2, 1]] is rank one: noise = sqrt(q) z (1/2, 1).
+    q_sqrt_ = detmath::sqrt(static_cast<Scalar>(view.process_noise(1, 1)));
+    // A hug only moves forward, and not much faster than the fastest demos: the phase velocity
+    // is kept in [0, 3 x the class's mean demo velocity] after every update.
+    for (int c = 0; c < sh.classes(); ++c) {
+      vmax_[c] = Scalar(3) * static_cast<Scalar>(view.priors(static_cast<std::uint32_t>(c),
+                                                             blob::prior::kVelocityMean));
+    }
+  }
+
+  // The prior ensemble, read from the blob.
+  void reset(const Shape& sh, const blob::ModelView& view) {
+    for (int c = 0; c < sh.classes(); ++c) {
+      const int off = sh.offset(c);
+      for (int j = 0; j < sh.members(c); ++j) {
+        for (int s = 0; s < sh.state(); ++s) {
+          X_[off + j][s] = static_cast<Scalar>(
+              view.ensemble[c](static_cast<std::uint32_t>(j), static_cast<std::uint32_t>(s)));
+        }
+      }
+    }
+  }
+
+  // Every member of every class (also the unlikely ones): phase += phase velocity, process noise
+  // from the seeded generator, phase clipped to [0, 1].
+  void predict(const Shape& sh, Rng& rng) {
+    for (int j = 0; j < sh.members(); ++j) {
+      Scalar* x = X_[j];
+      const Scalar z = q_sqrt_ * rng.template normal<Scalar>();
+      Scalar phase = x[kPhase] + x[kVelocity] + Scalar(0.5) * z;
+      x[kVelocity] = x[kVelocity] + z;
+      x[kPhase] = clamp(phase, Scalar(0), Scalar(1));
+    }
+  }
+
+  // After an update of class c: phase in [0, 1], phase velocity in [0, 3 x its mean].
+  void bound(int c, Scalar* x) const {
+    x[kPhase] = clamp(x[kPhase], Scalar(0), Scalar(1));
+    x[kVelocity] = clamp(x[kVelocity], Scalar(0), vmax_[c]);
+  }
+
+  Scalar* member(int j) { return X_[j]; }
+  const Scalar* member(int j) const { return X_[j]; }
+
+ private:
+  Scalar X_[Shape::kMaxMembers][Shape::kMaxState] = {};
+  Scalar vmax_[Shape::kMaxClasses] = {};
+  Scalar q_sqrt_ = Scalar(0);
+};
+
+}  // namespace bbip::fw

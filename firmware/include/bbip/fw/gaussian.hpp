@@ -1,0 +1,113 @@
+// Small dense linear algebra of the filter's Gaussians, over the leading n x n block of
+// fixed-capacity arrays: Cholesky factor, log-likelihood, sample covariance, softmax numerators.
+#pragma once
+
+#include "bbip/detmath.hpp"
+
+namespace bbip::fw {
+
+template <typename Scalar>
+constexpr bool finite(Scalar v) {
+  return v == v && v - v == Scalar(0);
+}
+
+template <typename Scalar>
+constexpr Scalar clamp(Scalar v, Scalar lo, Scalar hi) {
+  return v < lo ? lo : (v > hi ? hi : v);
+}
+
+// Lower Cholesky factor of A; a non-positive pivot gives a zero column (cholesky_positive()
+// tells).
+template <int N, typename Scalar>
+void cholesky(const Scalar (&A)[N][N], int n, Scalar (&Lo)[N][N]) {
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j)
+      Lo[i][j] = Scalar(0);
+  }
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j <= i; ++j) {
+      Scalar s = A[i][j];
+      for (int m = 0; m < j; ++m)
+        s -= Lo[i][m] * Lo[j][m];
+      if (i == j) {
+        Lo[i][i] = s > Scalar(0) ? detmath::sqrt(s) : Scalar(0);
+      } else {
+        Lo[i][j] = Lo[j][j] > Scalar(0) ? s / Lo[j][j] : Scalar(0);
+      }
+    }
+  }
+}
+
+// The Cholesky factor of A (>= a noise matrix > 0 in exact arithmetic); false on a zero or
+// non-finite pivot, which means the numbers are broken.
+template <int N, typename Scalar>
+bool cholesky_positive(const Scalar (&A)[N][N], int n, Scalar (&Lo)[N][N]) {
+  cholesky(A, n, Lo);
+  for (int o = 0; o < n; ++o) {
+    if (!(Lo[o][o] > Scalar(0)) || !finite(Lo[o][o])) return false;
+  }
+  return true;
+}
+
+// log N(y; mean, A) + n/2 log(2 pi), by the Cholesky factor of A; false when it cannot be
+// factored or the result is not finite.
+template <int N, typename Scalar>
+bool gaussian_loglik(const Scalar (&A)[N][N], int n, const Scalar* mean, const Scalar* y,
+                     Scalar* out) {
+  Scalar Lo[N][N];
+  if (!cholesky_positive(A, n, Lo)) return false;
+  Scalar log_det = Scalar(0);
+  Scalar u[N];
+  Scalar quad = Scalar(0);
+  for (int o = 0; o < n; ++o) {
+    log_det += detmath::log(Lo[o][o]);
+    Scalar acc = y[o] - mean[o];
+    for (int k = 0; k < o; ++k)
+      acc -= Lo[o][k] * u[k];
+    u[o] = acc / Lo[o][o];
+    quad += u[o] * u[o];
+  }
+  *out = Scalar(-0.5) * quad - log_det;
+  return finite(*out);
+}
+
+// rows[0..count) hold samples of n values and `mean` their sum: makes `mean` the mean, the rows
+// the deviations from it, and out = sum_j dev_j dev_j^T / (count - 1) + add (nothing added when
+// add is null).
+template <int N, typename Scalar>
+void centred_covariance(Scalar (*rows)[N], int count, int n, Scalar* mean, const Scalar (*add)[N],
+                        Scalar (&out)[N][N]) {
+  const Scalar inv_n1 = Scalar(1) / static_cast<Scalar>(count - 1);
+  const Scalar inv_n = Scalar(1) / static_cast<Scalar>(count);
+  for (int o = 0; o < n; ++o)
+    mean[o] *= inv_n;
+  for (int j = 0; j < count; ++j) {
+    for (int o = 0; o < n; ++o)
+      rows[j][o] -= mean[o];
+  }
+  for (int a = 0; a < n; ++a) {
+    for (int b = 0; b <= a; ++b) {
+      Scalar acc = Scalar(0);
+      for (int j = 0; j < count; ++j)
+        acc += rows[j][a] * rows[j][b];
+      out[a][b] = add != nullptr ? acc * inv_n1 + add[a][b] : acc * inv_n1;
+      out[b][a] = out[a][b];
+    }
+  }
+}
+
+// e[h] = exp(lg[h] - max lg) for h < n, and their sum (>= 1): the softmax numerators.
+template <typename Scalar>
+Scalar shifted_exp(const Scalar* lg, int n, Scalar* e) {
+  Scalar top = lg[0];
+  for (int h = 1; h < n; ++h)
+    top = lg[h] > top ? lg[h] : top;
+  Scalar sum = Scalar(0);
+  for (int h = 0; h < n; ++h) {
+    e[h] = detmath::exp(lg[h] - top);
+    sum += e[h];
+  }
+  return sum;
+}
+
+}  // namespace bbip::fw

@@ -1,0 +1,118 @@
+// The prior predictive class evidence (FilterConfig::class_evidence = kPriorPredictive;
+// docs/runtime.md, "One tick", step 4): per class c, log N(e; m_c, C_c + N) up to a constant common
+// to all classes. e is the evidence frame (frame_lookahead.hpp); m_c and C_c are the mean and
+// covariance over c's members j of the observed DoFs of member j's *training demo* (the blob's
+// prior weights, read in place) at member j's *current* phase, or extrapolated from there like
+// the frame ahead; N the model's evidence noise (ENOI; R for a format 1.0 blob). The spread of
+// the members' phases is in C_c, so an unsure phase widens the class's prediction.
+#pragma once
+
+#include <cstdint>
+
+#include "bbip/blob/format.hpp"
+#include "bbip/blob/verify.hpp"
+#include "bbip/fw/basis.hpp"
+#include "bbip/fw/ensemble.hpp"
+#include "bbip/fw/frame_lookahead.hpp"
+#include "bbip/fw/gaussian.hpp"
+
+namespace bbip::fw {
+
+template <typename Shape, typename Scalar>
+class PriorPredictive {
+  static constexpr int kDo = Shape::kMaxObserved;
+  static constexpr int kB = Shape::kMaxBasis;
+  static constexpr int kPhase = blob::state::kPhase;
+  static constexpr int kVelocity = blob::state::kPhaseVelocity;
+
+ public:
+  void load(const Shape& sh, const blob::ModelView& view) {
+    const bool have = !view.evidence_noise.empty();
+    for (int i = 0; i < sh.observed(); ++i) {
+      for (int j = 0; j < sh.observed(); ++j) {
+        const auto ii = static_cast<std::uint32_t>(i), jj = static_cast<std::uint32_t>(j);
+        N_[i][j] = static_cast<Scalar>(have ? view.evidence_noise(ii, jj)
+                                            : view.measurement_noise(ii, jj));
+      }
+    }
+  }
+
+  // Class c's m_c, C_c and log-likelihood of the evidence frame of y. `member_basis(j)` gives
+  // the basis values at member j's phase (EnkfUpdate). False when the numbers are broken.
+  template <typename MemberBasis>
+  bool evaluate(const Shape& sh, int c, const blob::ModelView& view,
+                const Ensemble<Shape, Scalar>& ens, const Basis<Shape, Scalar>& basis,
+                const MemberBasis& member_basis, const FrameLookahead<Shape, Scalar>& ahead,
+                const Scalar* y) {
+    const int off = sh.offset(c);
+    const int n = sh.members(c);
+    const blob::ArrayView<float>& prior = view.ensemble[c];
+    Scalar sum[kDo];
+    for (int o = 0; o < sh.observed(); ++o)
+      sum[o] = Scalar(0);
+    for (int j = 0; j < n; ++j) {
+      const Scalar* phi = member_basis(off + j);
+      if (ahead.ahead()) {
+        Scalar phi_ahead[kB];
+        ahead_basis(sh, basis, ahead, ens.member(off + j), phi, phi_ahead);
+        demo_observation(sh, prior, j, phi_ahead, D_[j], sum);
+      } else {
+        demo_observation(sh, prior, j, phi, D_[j], sum);
+      }
+    }
+    const Scalar(*none)[kDo] = nullptr;                            // nothing added
+    centred_covariance(D_, n, sh.observed(), sum, none, cov_[c]);  // sum becomes the mean
+    Scalar Sm[kDo][kDo];
+    for (int a = 0; a < sh.observed(); ++a) {
+      mean_[c][a] = sum[a];
+      for (int b = 0; b < sh.observed(); ++b)
+        Sm[a][b] = cov_[c][a][b] + N_[a][b];
+    }
+    return gaussian_loglik(Sm, sh.observed(), sum, ahead.frame(y), &loglik_[c]);
+  }
+
+  Scalar loglik(int c) const { return loglik_[c]; }
+  const Scalar (&mean(int c) const)[kDo] { return mean_[c]; }
+  const Scalar (&cov(int c) const)[kDo][kDo] { return cov_[c]; }  // without N
+  const Scalar (&noise() const)[kDo][kDo] { return N_; }
+
+ private:
+  // The basis values that read a member's demo where the frame ahead reads the person: a
+  // straight line through the demo at the member's phase and k ticks before it, T ticks on:
+  // (1 + T / k) phi(phase) - (T / k) phi(phase - k x phase velocity). Demo observations are
+  // linear in the basis values, so this is the demo extrapolated.
+  static void ahead_basis(const Shape& sh, const Basis<Shape, Scalar>& basis,
+                          const FrameLookahead<Shape, Scalar>& ahead, const Scalar* x,
+                          const Scalar* phi, Scalar* out) {
+    Scalar past[kB];
+    basis.at(sh, clamp(x[kPhase] - ahead.span() * x[kVelocity], Scalar(0), Scalar(1)), past);
+    for (int b = 0; b < sh.basis(); ++b)
+      out[b] = (Scalar(1) + ahead.gain()) * phi[b] - ahead.gain() * past[b];
+  }
+
+  // Member j's training demo (its prior weights, read from the blob in place) at the basis values
+  // phi: its observed DoFs into row, and added to sum.
+  static void demo_observation(const Shape& sh, const blob::ArrayView<float>& prior, int j,
+                               const Scalar* phi, Scalar* row, Scalar* sum) {
+    float w0[kDo * kB];
+    const int nb = sh.basis();
+    prior.copy_row(static_cast<std::uint32_t>(j),
+                   static_cast<std::uint32_t>(blob::state::weight(0, 0, nb)),
+                   static_cast<std::uint32_t>(sh.observed() * nb), w0);
+    for (int o = 0; o < sh.observed(); ++o) {
+      Scalar acc = Scalar(0);
+      for (int b = 0; b < nb; ++b)
+        acc += phi[b] * static_cast<Scalar>(w0[o * nb + b]);
+      row[o] = acc;
+      sum[o] += acc;
+    }
+  }
+
+  Scalar N_[kDo][kDo] = {};
+  Scalar D_[Shape::kMaxClassMembers][kDo] = {};  // the members' demo observations
+  Scalar mean_[Shape::kMaxClasses][kDo] = {};
+  Scalar cov_[Shape::kMaxClasses][kDo][kDo] = {};
+  Scalar loglik_[Shape::kMaxClasses] = {};
+};
+
+}  // namespace bbip::fw
