@@ -2,6 +2,8 @@
 # exceptions), writer (host).
 add_library(bbip_blob_verify STATIC src/verify.cpp)
 target_include_directories(bbip_blob_verify PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# The firmware's Cholesky (header-only, bbip/fw/gaussian.hpp): the verifier is firmware code.
+target_include_directories(bbip_blob_verify PRIVATE ${PROJECT_SOURCE_DIR}/firmware/include)
 target_link_libraries(bbip_blob_verify PRIVATE bbip_warnings bbip_firmware_flags bbip_fp_policy)
 
 # The writer: host tools, and the build machine's code generator.

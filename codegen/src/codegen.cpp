@@ -65,10 +65,10 @@ Generated generate(const std::vector<std::uint8_t>& bytes, const std::string& na
   if (!is_identifier(name))
     throw std::runtime_error("codegen: '" + name + "' is not a C++ identifier");
   blob::ModelView v;
-  const blob::Status st = blob::verify_bytes(bytes, &v);
+  blob::Diagnostic diag;
+  const blob::Status st = blob::verify_bytes(bytes, &v, &diag);
   if (st != blob::Status::kOk) {
-    throw std::runtime_error(std::string("codegen: ") + source_label + ": " +
-                             blob::status_name(st) + ": " + blob::status_message(st));
+    throw std::runtime_error("codegen: " + source_label + ": " + blob::error_text(st, diag));
   }
   char id[16];
   std::snprintf(id, sizeof id, "%08x", v.model_id);

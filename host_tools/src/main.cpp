@@ -133,15 +133,6 @@ int run_train(const std::string& data_dir, const std::string& config_path, const
   return 0;
 }
 
-std::string fourcc_str(std::uint32_t t) {
-  std::string s(4, ' ');
-  for (int i = 0; i < 4; ++i) {
-    const char c = static_cast<char>((t >> (8 * i)) & 0xFFu);
-    s[static_cast<std::size_t>(i)] = (c >= 32 && c < 127) ? c : '?';
-  }
-  return s;
-}
-
 int run_inspect(const std::string& path) {
   namespace b = bbip::blob;
   const auto bytes = read_file_bytes(path);
@@ -176,7 +167,7 @@ int run_inspect(const std::string& path) {
         const std::size_t e = table + i * b::kSectionEntrySize;
         char shape[32];
         std::snprintf(shape, sizeof shape, "%ux%u", u32(e + b::sec::kRows), u32(e + b::sec::kCols));
-        std::printf("  %-4s %5u %4u %4u %8u %8u %10s %08x\n", fourcc_str(u32(e)).c_str(),
+        std::printf("  %-4s %5u %4u %4u %8u %8u %10s %08x\n", b::tag_text(u32(e)).c_str(),
                     u32(e + b::sec::kIndex), u16(e + b::sec::kType), u16(e + b::sec::kFlags),
                     u32(e + b::sec::kOffset), u32(e + b::sec::kSize), shape, u32(e + b::sec::kCrc));
       }
@@ -186,10 +177,7 @@ int run_inspect(const std::string& path) {
   b::Diagnostic diag;
   if (st == b::Status::kOk) st = b::verify_bytes(bytes, &view, &diag);
   if (st != b::Status::kOk) {
-    std::printf("  verification FAILED: %s: %s", b::status_name(st), b::status_message(st));
-    if (diag.tag != 0)
-      std::printf(" (section %s, index %u)", fourcc_str(diag.tag).c_str(), diag.index);
-    std::printf("\n");
+    std::printf("  verification FAILED: %s\n", b::error_text(st, diag).c_str());
     return 1;
   }
   std::printf("  classes:");

@@ -132,10 +132,9 @@ TrainedModel TrainedModel::from_view(const blob::ModelView& v) {
 
 blob::ModelView verify_or_throw(const std::vector<std::uint8_t>& bytes, const std::string& what) {
   blob::ModelView view;
-  const blob::Status st = blob::verify_bytes(bytes, &view);
-  if (st != blob::Status::kOk) {
-    throw std::runtime_error(what + ": " + blob::status_name(st) + ": " + blob::status_message(st));
-  }
+  blob::Diagnostic diag;
+  const blob::Status st = blob::verify_bytes(bytes, &view, &diag);
+  if (st != blob::Status::kOk) throw std::runtime_error(what + ": " + blob::error_text(st, diag));
   return view;
 }
 

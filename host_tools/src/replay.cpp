@@ -6,6 +6,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "bbip/blob/writer.hpp"
 #include "bbip/fw/shape.hpp"
 #include "bbip/host/model.hpp"
 
@@ -32,8 +33,8 @@ class ControllerReplay final : public ReplayEngine {
       : blob_(blob), controller_(std::make_unique<ReplayController>()) {
     const blob::Status st = controller_->init(blob_.data(), blob_.size(), cfg);
     if (st != blob::Status::kOk) {
-      throw std::runtime_error(std::string("firmware: ") + blob::status_name(st) + ": " +
-                               blob::status_message(st));
+      throw std::runtime_error("firmware: " +
+                               blob::error_text(st, controller_->filter().diagnostic()));
     }
     const blob::ModelView& v = controller_->filter().model();
     char buf[160];

@@ -5,11 +5,11 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <random>
 #include <stdexcept>
 
 #include "bbip/host/dataset.hpp"
 #include "bbip/host/geometry.hpp"
+#include "bbip/host/random.hpp"
 
 namespace bbip::host {
 namespace {
@@ -19,40 +19,13 @@ using V3 = fw::Vec3<double>;
 constexpr double kPi = 3.14159265358979323846;
 
 // ---------------------------------------------------------------------------------------------
-// Seeded streams. Each demo gets its own mt19937_64, seeded from a hash of (seed, stream name,
+// Seeded streams. Each demo gets its own stream, seeded from a hash of (seed, stream name,
 // person, demo, attempt), so demos do not depend on how many others are generated.
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
-
 std::uint64_t stream_seed(std::uint64_t seed, const std::string& name, std::uint64_t a,
                           std::uint64_t b, std::uint64_t c) {
-  std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the name
-  for (unsigned char ch : name)
-    h = (h ^ ch) * 1099511628211ull;
-  return splitmix64(splitmix64(splitmix64(splitmix64(seed) ^ h) ^ a) ^ (b << 20 ^ c));
+  using fw::splitmix64;
+  return splitmix64(splitmix64(splitmix64(splitmix64(seed) ^ name_hash(name)) ^ a) ^ (b << 20 ^ c));
 }
-
-class Rng {
- public:
-  explicit Rng(std::uint64_t s) : eng_(s) {}
-  double uniform() { return static_cast<double>(eng_() >> 11) * 0x1.0p-53; }
-  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
-  double normal(double sd = 1.0) {  // Box-Muller, one draw per call
-    const double u1 = 1.0 - uniform();
-    const double u2 = uniform();
-    return sd * std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kPi * u2);
-  }
-  int integer(int lo, int hi) {  // inclusive
-    return lo + static_cast<int>(uniform() * static_cast<double>(hi - lo + 1));
-  }
-
- private:
-  std::mt19937_64 eng_;
-};
 
 double minjerk(double x) {
   x = std::clamp(x, 0.0, 1.0);
@@ -143,7 +116,7 @@ struct Person {
 };
 constexpr double kFloorZ = -0.93;  // floor in the robot base frame (base on a pedestal)
 
-Person draw_person(Rng& r) {
+Person draw_person(RandomStream& r) {
   Person p{};
   p.height = r.uniform(1.55, 1.90);
   p.distance = r.uniform(0.48, 0.62);  // chest front, along x
@@ -236,7 +209,7 @@ GeneratedDemo HugSimulator::generate(std::uint64_t seed, const std::string& stre
   const auto up = static_cast<std::uint64_t>(person_index);
   const auto ud = static_cast<std::uint64_t>(demo_index);
   const std::string pool = from_class == to_class ? "pool" : "switching-people";
-  Rng prng(stream_seed(seed, pool, up, 0, 0));
+  RandomStream prng(stream_seed(seed, pool, up, 0, 0));
   const Person person = draw_person(prng);
   const std::string label = from_class == to_class
                                 ? classes()[static_cast<std::size_t>(from_class)]
@@ -247,7 +220,7 @@ GeneratedDemo HugSimulator::generate(std::uint64_t seed, const std::string& stre
   stream_name += '/';
   stream_name += label;
   for (std::uint64_t attempt = 0; attempt < 50; ++attempt) {
-    Rng r(stream_seed(seed, stream_name, up, ud, attempt));
+    RandomStream r(stream_seed(seed, stream_name, up, ud, attempt));
     // --- robot plan --------------------------------------------------------------------------
     RobotPlan plan;
     const double duration = r.uniform(2.0, 5.0);

@@ -9,29 +9,23 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
-#include <random>
 #include <set>
 #include <stdexcept>
+
+#include "bbip/host/random.hpp"
 
 namespace bbip::host {
 namespace {
 
-// Fisher-Yates with our own index draw (std::shuffle and the std distributions are not
-// specified bit for bit across standard libraries; the split must be).
-template <typename T>
-void seeded_shuffle(std::vector<T>& v, std::uint64_t seed) {
-  std::mt19937_64 eng(seed);
-  for (std::size_t i = v.size(); i > 1; --i) {
-    const std::size_t j = static_cast<std::size_t>(eng() % i);
-    std::swap(v[i - 1], v[j]);
-  }
+// A seed per (split seed, class name, salt): the split, the subsample and the phase draws each
+// have their own stream.
+std::uint64_t class_seed(std::uint64_t seed, const std::string& name, std::uint64_t salt) {
+  return name_hash(name, 1469598103934665603ull ^ seed) ^ (salt * 0x9E3779B97F4A7C15ull);
 }
 
-std::uint64_t class_seed(std::uint64_t seed, const std::string& name, std::uint64_t salt) {
-  std::uint64_t h = 1469598103934665603ull ^ seed;
-  for (unsigned char ch : name)
-    h = (h ^ ch) * 1099511628211ull;
-  return h ^ (salt * 0x9E3779B97F4A7C15ull);
+template <typename T>
+void seeded_shuffle(std::vector<T>& v, std::uint64_t seed) {
+  RandomStream(seed).shuffle(v);
 }
 
 Eigen::MatrixXd resample(const Demo& d, int points) {
@@ -341,7 +335,7 @@ TrainedModel train(const Dataset& data, const Config& config, const TrainOptions
   double total_demos = 0;
   for (const auto& v : members)
     total_demos += static_cast<double>(v.size());
-  std::mt19937_64 phase_rng(class_seed(ts.split_seed, "phase", 2));
+  RandomStream phase_rng(class_seed(ts.split_seed, "phase", 2));
   const int S = blob::state::size(static_cast<int>(D), static_cast<int>(B));
   for (Eigen::Index c = 0; c < C; ++c) {
     auto& list = members[static_cast<std::size_t>(c)];
@@ -367,10 +361,8 @@ TrainedModel train(const Dataset& data, const Config& config, const TrainOptions
     }
     Eigen::MatrixXd ens(static_cast<Eigen::Index>(idx.size()), S);
     for (std::size_t r = 0; r < idx.size(); ++r) {
-      // Phase ~ N(0, prior variance) by Box-Muller on our own uniform draws.
-      const double u1 = 1.0 - static_cast<double>(phase_rng() >> 11) * 0x1.0p-53;
-      const double u2 = static_cast<double>(phase_rng() >> 11) * 0x1.0p-53;
-      const double z = std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
+      // Phase ~ N(0, prior variance).
+      const double z = phase_rng.normal();
       const auto row = static_cast<Eigen::Index>(r);
       ens(row, blob::state::kPhase) = z * std::sqrt(ts.phase_prior_variance);
       ens(row, blob::state::kPhaseVelocity) = vel(static_cast<Eigen::Index>(idx[r]));

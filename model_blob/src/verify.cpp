@@ -1,5 +1,7 @@
 #include "bbip/blob/verify.hpp"
 
+#include "bbip/fw/gaussian.hpp"
+
 namespace bbip::blob {
 namespace {
 
@@ -78,8 +80,16 @@ const Known* find_known(std::uint32_t t) {
   return nullptr;
 }
 
-// A symmetric positive definite Do x Do matrix: symmetry to 1e-6 relative, then a Cholesky
-// factorisation in `L` (Do x Do floats) with every pivot positive.
+// Row i of a flat row-major matrix, for fw::cholesky_in_place.
+struct FlatRows {
+  float* data;
+  std::uint32_t stride;
+  float* operator[](int i) const { return data + static_cast<std::size_t>(i) * stride; }
+};
+
+// A symmetric positive definite Do x Do matrix: symmetry to 1e-6 relative, then the firmware's
+// Cholesky factorisation (firmware/include/bbip/fw/gaussian.hpp) in `L` (Do x Do floats) with
+// every pivot positive.
 bool positive_definite(const ArrayView<float>& A, std::uint32_t Do, float* L) {
   for (std::uint32_t i = 0; i < Do; ++i) {
     for (std::uint32_t j = 0; j < i; ++j) {
@@ -88,24 +98,12 @@ bool positive_definite(const ArrayView<float>& A, std::uint32_t Do, float* L) {
       if ((a - b > 1e-6f * scale) || (b - a > 1e-6f * scale)) return false;
     }
   }
+  FlatRows rows{L, Do};
   for (std::uint32_t i = 0; i < Do; ++i) {
-    for (std::uint32_t j = 0; j <= i; ++j) {
-      float s = A(i, j);
-      for (std::uint32_t m = 0; m < j; ++m)
-        s -= L[static_cast<std::size_t>(i) * Do + m] * L[static_cast<std::size_t>(j) * Do + m];
-      if (i == j) {
-        if (!(s > 0.0f)) return false;
-        // sqrt by Newton iterations (fixed count) keeps <cmath> out of the verifier.
-        float r = s > 1.0f ? s : 1.0f;
-        for (int it = 0; it < 64; ++it)
-          r = 0.5f * (r + s / r);
-        L[static_cast<std::size_t>(i) * Do + i] = r;
-      } else {
-        L[static_cast<std::size_t>(i) * Do + j] = s / L[static_cast<std::size_t>(j) * Do + j];
-      }
-    }
+    for (std::uint32_t j = 0; j < Do; ++j)
+      rows[static_cast<int>(i)][j] = A(i, j);
   }
-  return true;
+  return fw::cholesky_in_place<float>(rows, static_cast<int>(Do));
 }
 
 Status fail(Status s, Diagnostic* diag, std::uint32_t t = 0, std::uint32_t index = 0) {

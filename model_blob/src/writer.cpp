@@ -28,6 +28,23 @@ Status verify_bytes(const std::vector<std::uint8_t>& bytes, ModelView* out, Diag
   return verify(bytes.data(), bytes.size(), nullptr, ws.data(), ws.size(), out, diag);
 }
 
+std::string tag_text(std::uint32_t tag) {
+  std::string s(4, ' ');
+  for (int i = 0; i < 4; ++i) {
+    const char c = static_cast<char>((tag >> (8 * i)) & 0xFFu);
+    s[static_cast<std::size_t>(i)] = (c >= 32 && c < 127) ? c : '?';
+  }
+  return s;
+}
+
+std::string error_text(Status st, const Diagnostic& diag) {
+  std::string s = std::string(status_name(st)) + ": " + status_message(st);
+  if (diag.tag != 0) {
+    s += " (section " + tag_text(diag.tag) + ", index " + std::to_string(diag.index) + ")";
+  }
+  return s;
+}
+
 void Writer::add_f32(std::uint32_t t, std::uint32_t index, std::uint32_t rows, std::uint32_t cols,
                      const std::vector<float>& values, bool mandatory) {
   if (values.size() != static_cast<std::size_t>(rows) * cols) {

@@ -26,7 +26,8 @@ class EnkfUpdate {
             view.measurement_noise(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j)));
       }
     }
-    cholesky(R_, sh.observed(), Lr_);  // for the perturbations (R is verified positive definite)
+    cholesky_positive(R_, sh.observed(),
+                      Lr_);  // for the perturbations (R: verified positive definite)
   }
 
   // Every member's basis values at its phase and predicted observations h(x_j); per class their

@@ -16,37 +16,41 @@ constexpr Scalar clamp(Scalar v, Scalar lo, Scalar hi) {
   return v < lo ? lo : (v > hi ? hi : v);
 }
 
-// Lower Cholesky factor of A; a non-positive pivot gives a zero column (cholesky_positive()
-// tells).
-template <int N, typename Scalar>
-void cholesky(const Scalar (&A)[N][N], int n, Scalar (&Lo)[N][N]) {
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j)
-      Lo[i][j] = Scalar(0);
-  }
+// The lower Cholesky factor of the n x n matrix in `a`, in place: the lower triangle becomes L
+// and the upper is zeroed; a[i][j] is any row-indexable storage (a 2-D array, or the verifier's
+// flat workspace). A non-positive pivot gives a zero column. True when every pivot is positive
+// and finite (false means the matrix is not positive definite or the numbers are broken). The
+// one Cholesky of the firmware: the filter's and the blob verifier's.
+template <typename Scalar, typename Rows>
+bool cholesky_in_place(Rows& a, int n) {
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j <= i; ++j) {
-      Scalar s = A[i][j];
+      Scalar s = a[i][j];
       for (int m = 0; m < j; ++m)
-        s -= Lo[i][m] * Lo[j][m];
+        s -= a[i][m] * a[j][m];
       if (i == j) {
-        Lo[i][i] = s > Scalar(0) ? detmath::sqrt(s) : Scalar(0);
+        a[i][i] = s > Scalar(0) ? detmath::sqrt(s) : Scalar(0);
       } else {
-        Lo[i][j] = Lo[j][j] > Scalar(0) ? s / Lo[j][j] : Scalar(0);
+        a[i][j] = a[j][j] > Scalar(0) ? s / a[j][j] : Scalar(0);
       }
     }
+    for (int j = i + 1; j < n; ++j)
+      a[i][j] = Scalar(0);
   }
-}
-
-// The Cholesky factor of A (>= a noise matrix > 0 in exact arithmetic); false on a zero or
-// non-finite pivot, which means the numbers are broken.
-template <int N, typename Scalar>
-bool cholesky_positive(const Scalar (&A)[N][N], int n, Scalar (&Lo)[N][N]) {
-  cholesky(A, n, Lo);
   for (int o = 0; o < n; ++o) {
-    if (!(Lo[o][o] > Scalar(0)) || !finite(Lo[o][o])) return false;
+    if (!(a[o][o] > Scalar(0)) || !finite(a[o][o])) return false;
   }
   return true;
+}
+
+// The Cholesky factor of A into Lo; false as cholesky_in_place().
+template <int N, typename Scalar>
+bool cholesky_positive(const Scalar (&A)[N][N], int n, Scalar (&Lo)[N][N]) {
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j)
+      Lo[i][j] = A[i][j];
+  }
+  return cholesky_in_place<Scalar>(Lo, n);
 }
 
 // log N(y; mean, A) + n/2 log(2 pi), by the Cholesky factor of A; false when it cannot be

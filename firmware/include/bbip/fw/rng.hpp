@@ -11,18 +11,23 @@
 
 namespace bbip::fw {
 
+// splitmix64 (Steele, Lea and Flood): a well-mixed 64-bit value from any 64-bit value.
+constexpr std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
 class Rng {
  public:
   explicit Rng(std::uint64_t seed = 1) { reseed(seed); }
 
   void reseed(std::uint64_t seed) {
-    // splitmix64 expands the seed into a non-zero state.
+    // The splitmix64 sequence from the seed fills the state (never all zero).
     for (int i = 0; i < 4; i += 2) {
+      const std::uint64_t z = splitmix64(seed);
       seed += 0x9E3779B97F4A7C15ull;
-      std::uint64_t z = seed;
-      z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-      z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-      z ^= z >> 31;
       s_[i] = static_cast<std::uint32_t>(z);
       s_[i + 1] = static_cast<std::uint32_t>(z >> 32);
     }

@@ -15,6 +15,12 @@ namespace bbip::blob {
 Status verify_bytes(const std::vector<std::uint8_t>& bytes, ModelView* out,
                     Diagnostic* diag = nullptr);
 
+// A section tag as its four characters ('?' for an unprintable byte).
+std::string tag_text(std::uint32_t tag);
+// A verification failure as the host tools print it: "section_crc_mismatch: <message>", and
+// " (section ENSM, index 1)" when the diagnostic names a section.
+std::string error_text(Status st, const Diagnostic& diag = {});
+
 class Writer {
  public:
   void add_f32(std::uint32_t tag, std::uint32_t index, std::uint32_t rows, std::uint32_t cols,
