@@ -111,176 +111,212 @@ std::string quote(const fs::path& p) {
   return out + "'";
 }
 
-}  // namespace
+// Everything one evaluation shares: options, config, the two trained models, the demos and
+// every method's predictions (per test demo: frames x controlled DoFs).
+struct Evaluation {
+  EvalOptions opt;
+  Config cfg;
+  std::vector<std::string> methods;
+  TrainReport rep, rep_bip;
+  TrainedModel bbip_model, bip_model;
+  std::vector<std::uint8_t> blob, blob_bip;
+  Dataset data, test_data;
+  std::vector<const Demo*> training;
+  std::vector<TestDemo> tests;
+  std::map<std::string, std::vector<Eigen::MatrixXd>> pred;
+  std::vector<Eigen::MatrixXd> bbip_probs;  // B-BIP's class probabilities per test demo
+};
 
-int run_eval(const EvalOptions& opt) {
-  const auto t0 = Clock::now();
-  const Config cfg = load_config(opt.config.empty() ? default_config_path() : opt.config);
-  // B-BIP-paper: B-BIP with the paper's LDA-only class posterior (ensemble evidence weight 0).
+std::vector<std::string> checked_methods(const std::vector<std::string>& asked) {
+  // B-BIP-paper: B-BIP with the paper's per-frame LDA class posterior.
   const std::set<std::string> known = {"B-BIP", "B-BIP-paper", "BIP", "ProMP", "LSTM"};
-  std::vector<std::string> methods = opt.methods;
+  std::vector<std::string> methods = asked;
   if (methods.empty()) methods = {"B-BIP", "BIP", "ProMP", "LSTM"};
   for (const auto& m : methods) {
     if (known.count(m) == 0) throw std::runtime_error("eval: unknown method '" + m + "'");
   }
-  fs::create_directories(opt.out);
-  std::printf("bbip eval: reading %s\n", opt.data.string().c_str());
-  const Dataset data = read_dataset(opt.data, cfg.columns, opt.test_dir.empty());
-  if (data.classes.empty()) throw std::runtime_error(opt.data.string() + ": no class folders");
-  // The test set is read before anything is trained, so a bad --test-dir fails at once.
-  Dataset test_data;
-  if (!opt.test_dir.empty()) test_data = read_dataset(opt.test_dir, cfg.columns, true);
+  return methods;
+}
 
-  // 1) Train B-BIP and BIP (the same split: validation demos are never trained on).
-  TrainReport rep, rep_bip;
-  const TrainedModel bbip_model = train(data, cfg, {}, &rep);
-  const TrainedModel bip_model = train(data, cfg, {true}, &rep_bip);
-  const fs::path models = opt.out / "models";
+// B-BIP and BIP with the same split (validation demos are never trained on), their blobs and
+// split manifests in <out>/models.
+void train_models(Evaluation& ev, Clock::time_point t0) {
+  ev.bbip_model = train(ev.data, ev.cfg, {}, &ev.rep);
+  ev.bip_model = train(ev.data, ev.cfg, {true}, &ev.rep_bip);
+  const fs::path models = ev.opt.out / "models";
   fs::create_directories(models);
-  const auto blob = bbip_model.to_blob();
-  const auto blob_bip = bip_model.to_blob();
-  write_file_bytes((models / "bbip.blob").string(), blob);
-  write_file_bytes((models / "bip.blob").string(), blob_bip);
-  write_split_manifest(split_manifest_path(models / "bbip.blob"), opt.data, cfg, {}, rep,
-                       verify_or_throw(blob, "B-BIP").model_id);
-  write_split_manifest(split_manifest_path(models / "bip.blob"), opt.data, cfg, {true}, rep_bip,
-                       verify_or_throw(blob_bip, "BIP").model_id);
+  ev.blob = ev.bbip_model.to_blob();
+  ev.blob_bip = ev.bip_model.to_blob();
+  write_file_bytes((models / "bbip.blob").string(), ev.blob);
+  write_file_bytes((models / "bip.blob").string(), ev.blob_bip);
+  write_split_manifest(split_manifest_path(models / "bbip.blob"), ev.opt.data, ev.cfg, {}, ev.rep,
+                       verify_or_throw(ev.blob, "B-BIP").model_id);
+  write_split_manifest(split_manifest_path(models / "bip.blob"), ev.opt.data, ev.cfg, {true},
+                       ev.rep_bip, verify_or_throw(ev.blob_bip, "BIP").model_id);
   std::printf("  trained B-BIP (%d classes, %d members) and BIP (%d members) in %.1f s\n",
-              bbip_model.classes(), bbip_model.members(), bip_model.members(), seconds_since(t0));
+              ev.bbip_model.classes(), ev.bbip_model.members(), ev.bip_model.members(),
+              seconds_since(t0));
+}
 
-  // 2) Training and test demos.
+// The training demos (the split's) and the test demos: the validation split, or --test-dir's
+// class demos, and the switching folders.
+void select_demos(Evaluation& ev) {
   std::map<std::string, const Demo*> by_name;
-  for (const auto& d : data.demos)
-    by_name[d.path.lexically_relative(data.root).generic_string()] = &d;
-  std::vector<const Demo*> training;
-  std::vector<TestDemo> tests;
-  for (const auto& [cls, split] : rep.split) {
+  for (const auto& d : ev.data.demos)
+    by_name[d.path.lexically_relative(ev.data.root).generic_string()] = &d;
+  const bool own_split = ev.opt.test_dir.empty();
+  for (const auto& [cls, split] : ev.rep.split) {
     for (const auto& n : split.train)
-      training.push_back(by_name.at(n));
-    if (opt.test_dir.empty()) {
+      ev.training.push_back(by_name.at(n));
+    if (own_split) {
       for (const auto& n : split.validation)
-        tests.push_back({by_name.at(n), "non_switching", n});
+        ev.tests.push_back({by_name.at(n), "non_switching", n});
     }
   }
-  if (!opt.test_dir.empty()) {
-    for (const auto& d : test_data.demos)
-      tests.push_back({&d, "non_switching", d.path.lexically_relative(test_data.root).string()});
+  if (!own_split) {
+    for (const auto& d : ev.test_data.demos) {
+      ev.tests.push_back(
+          {&d, "non_switching", d.path.lexically_relative(ev.test_data.root).string()});
+    }
   }
-  const Dataset& sw = opt.test_dir.empty() ? data : test_data;
-  for (const auto& d : sw.switching) {
-    tests.push_back({&d, d.label, d.path.lexically_relative(sw.root / "switching").string()});
-  }
-  if (tests.empty()) throw std::runtime_error("eval: no test demos");
-  std::printf("  %zu training demos, %zu test demos\n", training.size(), tests.size());
+  const Dataset& sw = own_split ? ev.data : ev.test_data;
+  for (const auto& d : sw.switching)
+    ev.tests.push_back({&d, d.label, d.path.lexically_relative(sw.root / "switching").string()});
+  if (ev.tests.empty()) throw std::runtime_error("eval: no test demos");
+  std::printf("  %zu training demos, %zu test demos\n", ev.training.size(), ev.tests.size());
+}
 
-  // 3) Predictions per method and test demo.
-  std::map<std::string, std::vector<Eigen::MatrixXd>> pred;
-  std::vector<Eigen::MatrixXd> bbip_probs(tests.size());
-  const auto progress = [&tests](const std::string& m, std::size_t i, Clock::time_point since) {
-    if ((i + 1) % 25 == 0 || i + 1 == tests.size()) {
-      std::printf("  %-5s %zu/%zu demos (%.0f s)\n", m.c_str(), i + 1, tests.size(),
-                  seconds_since(since));
-      std::fflush(stdout);
-    }
-  };
-  for (const auto& m : methods) {
-    const auto tm = Clock::now();
-    auto& out = pred[m];
-    out.resize(tests.size());
-    if (m == "B-BIP" || m == "B-BIP-paper" || m == "BIP") {
-      const bool multi = m != "BIP";
-      const auto& b = multi ? blob : blob_bip;
-      fw::ControllerConfig cc;
-      cc.filter.seed = opt.filter_seed;
-      if (m == "B-BIP-paper") {  // the paper's: per-frame LDA posterior, not smoothed
-        cc.filter.class_evidence = fw::ClassEvidence::kLda;
-        cc.filter.class_smoothing_ticks = 0.0f;
-      }
-      const auto engine = make_replay_engine(b, cc);
-      for (std::size_t i = 0; i < tests.size(); ++i) {
-        const ReplayResult r = engine->run(read_csv(tests[i].demo->path));
-        out[i] = frame_predictions(r, *tests[i].demo, m == "B-BIP" ? &bbip_probs[i] : nullptr);
-        progress(m, i, tm);
-      }
-    } else if (m == "ProMP") {
-      PrompSettings ps;
-      ps.basis_centres = bbip_model.basis_centres;
-      ps.basis_width = bbip_model.basis_width;
-      ps.ridge = cfg.train.ridge;
-      ps.measurement_noise = bip_model.measurement_noise.diagonal();
-      const PrompModel promp(training, ps);
-      for (std::size_t i = 0; i < tests.size(); ++i) {
-        out[i] = promp.predict(*tests[i].demo);
-        progress(m, i, tm);
-      }
-    } else {  // LSTM, by PyTorch
-      const fs::path dir = opt.out / "lstm";
-      fs::create_directories(dir / "pred");
-      {
-        std::ofstream tr(dir / "train.txt"), te(dir / "test.txt");
-        for (const auto* d : training)
-          tr << fs::absolute(d->path).string() << "\n";
-        for (std::size_t i = 0; i < tests.size(); ++i) {
-          te << fs::absolute(tests[i].demo->path).string() << "\t"
-             << fs::absolute(dir / "pred" / (std::to_string(i) + ".csv")).string() << "\n";
-        }
-      }
-      const std::string cmd =
-          "/usr/bin/python3 " + quote(script_path("lstm_baseline.py")) + " --train " +
-          quote(dir / "train.txt") + " --test " + quote(dir / "test.txt") + " --observed " +
-          join(cfg.columns.observed, ",") + " --controlled " + join(cfg.columns.controlled, ",") +
-          " --epochs " + std::to_string(opt.lstm_epochs) + " --seed " + std::to_string(opt.seed);
-      if (run_command(cmd) != 0) throw std::runtime_error("eval: the LSTM baseline failed");
-      for (std::size_t i = 0; i < tests.size(); ++i) {
-        const CsvTable t = read_csv(dir / "pred" / (std::to_string(i) + ".csv"));
-        out[i] = t.values.rightCols(t.values.cols() - 1);
-        if (out[i].rows() != tests[i].demo->controlled.rows() ||
-            out[i].cols() != tests[i].demo->controlled.cols()) {
-          throw std::runtime_error("eval: LSTM predictions do not match " +
-                                   tests[i].demo->path.string());
-        }
-      }
-      std::printf("  %-5s %zu/%zu demos (%.0f s)\n", m.c_str(), tests.size(), tests.size(),
-                  seconds_since(tm));
-    }
+void progress(const std::string& m, std::size_t i, std::size_t n, Clock::time_point since) {
+  if ((i + 1) % 25 == 0 || i + 1 == n) {
+    std::printf("  %-5s %zu/%zu demos (%.0f s)\n", m.c_str(), i + 1, n, seconds_since(since));
+    std::fflush(stdout);
   }
+}
 
-  // 4) Per-demo MSE (all controlled DoFs, all frames) and traces of the switching demos.
+// B-BIP, B-BIP-paper and BIP: the firmware's controller over each test demo.
+std::vector<Eigen::MatrixXd> predict_filter(Evaluation& ev, const std::string& m) {
+  const auto tm = Clock::now();
+  fw::ControllerConfig cc;
+  cc.filter.seed = ev.opt.filter_seed;
+  if (m == "B-BIP-paper") {  // the paper's: per-frame LDA posterior, not smoothed
+    cc.filter.class_evidence = fw::ClassEvidence::kLda;
+    cc.filter.class_smoothing_ticks = 0.0f;
+  }
+  const auto engine = make_replay_engine(m == "BIP" ? ev.blob_bip : ev.blob, cc);
+  std::vector<Eigen::MatrixXd> out(ev.tests.size());
+  for (std::size_t i = 0; i < ev.tests.size(); ++i) {
+    const ReplayResult r = engine->run(read_csv(ev.tests[i].demo->path));
+    out[i] = frame_predictions(r, *ev.tests[i].demo, m == "B-BIP" ? &ev.bbip_probs[i] : nullptr);
+    progress(m, i, ev.tests.size(), tm);
+  }
+  return out;
+}
+
+// ProMP with B-BIP's basis and BIP's noise, on the same training demos.
+std::vector<Eigen::MatrixXd> predict_promp(const Evaluation& ev) {
+  const auto tm = Clock::now();
+  PrompSettings ps;
+  ps.basis_centres = ev.bbip_model.basis_centres;
+  ps.basis_width = ev.bbip_model.basis_width;
+  ps.ridge = ev.cfg.train.ridge;
+  ps.measurement_noise = ev.bip_model.measurement_noise.diagonal();
+  const PrompModel promp(ev.training, ps);
+  std::vector<Eigen::MatrixXd> out(ev.tests.size());
+  for (std::size_t i = 0; i < ev.tests.size(); ++i) {
+    out[i] = promp.predict(*ev.tests[i].demo);
+    progress("ProMP", i, ev.tests.size(), tm);
+  }
+  return out;
+}
+
+// The LSTM, by PyTorch (host_tools/scripts/lstm_baseline.py), through files in <out>/lstm.
+std::vector<Eigen::MatrixXd> predict_lstm(const Evaluation& ev) {
+  const auto tm = Clock::now();
+  const fs::path dir = ev.opt.out / "lstm";
+  fs::create_directories(dir / "pred");
   {
-    std::ofstream f(opt.out / "per_demo.csv");
-    // Also the MSE in each tenth of the demo's frames, and for B-BIP the mean probability of the
-    // demo's own class there (non-switching demos), ';'-separated.
-    f << "method,test_set,demo,frames,mse,mse_by_tenth,p_true_by_tenth\n";
-    char buf[64];
-    for (const auto& m : methods) {
-      for (std::size_t i = 0; i < tests.size(); ++i) {
-        const Eigen::MatrixXd e = pred[m][i] - tests[i].demo->controlled;
-        const Eigen::VectorXd per_frame = e.array().square().rowwise().mean();
-        std::snprintf(buf, sizeof buf, "%.9g", per_frame.mean());
-        f << m << "," << tests[i].set << "," << tests[i].name << "," << e.rows() << "," << buf
-          << ",";
-        const auto it = std::find(bbip_model.class_names.begin(), bbip_model.class_names.end(),
-                                  tests[i].demo->label);
-        const bool p_true = m == "B-BIP" && it != bbip_model.class_names.end();
-        std::string pt;
-        const Eigen::Index T = e.rows();
-        for (Eigen::Index b = 0; b < 10; ++b) {
-          const Eigen::Index lo = b * T / 10, hi = std::max((b + 1) * T / 10, lo + 1);
-          const Eigen::Index n = std::min(hi, T) - lo;
-          std::snprintf(buf, sizeof buf, "%s%.6g", b > 0 ? ";" : "",
-                        per_frame.segment(lo, n).mean());
-          f << buf;
-          if (p_true) {
-            const auto c = static_cast<Eigen::Index>(it - bbip_model.class_names.begin());
-            std::snprintf(buf, sizeof buf, "%s%.4f", b > 0 ? ";" : "",
-                          bbip_probs[i].col(c).segment(lo, n).mean());
-            pt += buf;
-          }
-        }
-        f << "," << pt << "\n";
-      }
+    std::ofstream tr(dir / "train.txt"), te(dir / "test.txt");
+    for (const auto* d : ev.training)
+      tr << fs::absolute(d->path).string() << "\n";
+    for (std::size_t i = 0; i < ev.tests.size(); ++i) {
+      te << fs::absolute(ev.tests[i].demo->path).string() << "\t"
+         << fs::absolute(dir / "pred" / (std::to_string(i) + ".csv")).string() << "\n";
     }
   }
+  const auto& cols = ev.cfg.columns;
+  const std::string cmd =
+      "/usr/bin/python3 " + quote(script_path("lstm_baseline.py")) + " --train " +
+      quote(dir / "train.txt") + " --test " + quote(dir / "test.txt") + " --observed " +
+      join(cols.observed, ",") + " --controlled " + join(cols.controlled, ",") + " --epochs " +
+      std::to_string(ev.opt.lstm_epochs) + " --seed " + std::to_string(ev.opt.seed);
+  if (run_command(cmd) != 0) throw std::runtime_error("eval: the LSTM baseline failed");
+  std::vector<Eigen::MatrixXd> out(ev.tests.size());
+  for (std::size_t i = 0; i < ev.tests.size(); ++i) {
+    const CsvTable t = read_csv(dir / "pred" / (std::to_string(i) + ".csv"));
+    out[i] = t.values.rightCols(t.values.cols() - 1);
+    if (out[i].rows() != ev.tests[i].demo->controlled.rows() ||
+        out[i].cols() != ev.tests[i].demo->controlled.cols()) {
+      throw std::runtime_error("eval: LSTM predictions do not match " +
+                               ev.tests[i].demo->path.string());
+    }
+  }
+  std::printf("  %-5s %zu/%zu demos (%.0f s)\n", "LSTM", ev.tests.size(), ev.tests.size(),
+              seconds_since(tm));
+  return out;
+}
+
+// <out>/per_demo.csv: per method and test demo the MSE over all controlled DoFs and frames.
+void write_per_demo(const Evaluation& ev) {
+  const auto& opt = ev.opt;
+  const auto& methods = ev.methods;
+  const auto& bbip_model = ev.bbip_model;
+  const auto& tests = ev.tests;
+  const auto& pred = ev.pred;
+  const auto& bbip_probs = ev.bbip_probs;
+  std::ofstream f(opt.out / "per_demo.csv");
+  // Also the MSE in each tenth of the demo's frames, and for B-BIP the mean probability of the
+  // demo's own class there (non-switching demos), ';'-separated.
+  f << "method,test_set,demo,frames,mse,mse_by_tenth,p_true_by_tenth\n";
+  char buf[64];
+  for (const auto& m : methods) {
+    for (std::size_t i = 0; i < tests.size(); ++i) {
+      const Eigen::MatrixXd e = pred.at(m)[i] - tests[i].demo->controlled;
+      const Eigen::VectorXd per_frame = e.array().square().rowwise().mean();
+      std::snprintf(buf, sizeof buf, "%.9g", per_frame.mean());
+      f << m << "," << tests[i].set << "," << tests[i].name << "," << e.rows() << "," << buf << ",";
+      const auto it = std::find(bbip_model.class_names.begin(), bbip_model.class_names.end(),
+                                tests[i].demo->label);
+      const bool p_true = m == "B-BIP" && it != bbip_model.class_names.end();
+      std::string pt;
+      const Eigen::Index T = e.rows();
+      for (Eigen::Index b = 0; b < 10; ++b) {
+        const Eigen::Index lo = b * T / 10, hi = std::max((b + 1) * T / 10, lo + 1);
+        const Eigen::Index n = std::min(hi, T) - lo;
+        std::snprintf(buf, sizeof buf, "%s%.6g", b > 0 ? ";" : "", per_frame.segment(lo, n).mean());
+        f << buf;
+        if (p_true) {
+          const auto c = static_cast<Eigen::Index>(it - bbip_model.class_names.begin());
+          std::snprintf(buf, sizeof buf, "%s%.4f", b > 0 ? ";" : "",
+                        bbip_probs[i].col(c).segment(lo, n).mean());
+          pt += buf;
+        }
+      }
+      f << "," << pt << "\n";
+    }
+  }
+}
+
+// One trace per test demo: the switching demos' in traces/, the non-switching ones' in
+// traces/non_switching/, with robot end-effector heights (Fig. 5) when the config names a robot
+// with two chains whose joints are controlled columns.
+void write_traces(const Evaluation& ev) {
+  const auto& opt = ev.opt;
+  const auto& cfg = ev.cfg;
+  const auto& methods = ev.methods;
+  const auto& bbip_model = ev.bbip_model;
+  const auto& tests = ev.tests;
+  const auto& pred = ev.pred;
+  const auto& bbip_probs = ev.bbip_probs;
   // Robot end-effector heights (Fig. 5) when the config names a robot with two chains whose
   // joints are controlled columns, and the observed columns hold <chain side>_wrist_z.
   RobotDescription robot;
@@ -351,9 +387,9 @@ int run_eval(const EvalOptions& opt) {
         put(d.controlled(k, o));
       ee(d.controlled.row(k));
       for (const auto& m : methods) {
-        for (Eigen::Index o = 0; o < pred[m][i].cols(); ++o)
-          put(pred[m][i](k, o));
-        ee(pred[m][i].row(k));
+        for (Eigen::Index o = 0; o < pred.at(m)[i].cols(); ++o)
+          put(pred.at(m)[i](k, o));
+        ee(pred.at(m)[i].row(k));
       }
       if (pred.count("B-BIP") > 0) {
         for (Eigen::Index c = 0; c < bbip_probs[i].cols(); ++c)
@@ -362,61 +398,97 @@ int run_eval(const EvalOptions& opt) {
       f << "\n";
     }
   }
-  // The LDA (Fig. 6, right): projection, class means and spread of the training frames in it.
-  {
-    std::ofstream f(opt.out / "lda.csv");
-    const auto& lda = bbip_model.lda;
-    f << "kind,name";
-    for (Eigen::Index k = 0; k < lda.projection.cols(); ++k)
-      f << ",z" << k;
+}
+
+// <out>/lda.csv (Fig. 6, right): the projection, class means and spread of the training frames.
+void write_lda(const Evaluation& ev) {
+  const auto& opt = ev.opt;
+  const auto& cfg = ev.cfg;
+  const auto& bbip_model = ev.bbip_model;
+  const auto& training = ev.training;
+  std::ofstream f(opt.out / "lda.csv");
+  const auto& lda = bbip_model.lda;
+  f << "kind,name";
+  for (Eigen::Index k = 0; k < lda.projection.cols(); ++k)
+    f << ",z" << k;
+  f << "\n";
+  char buf[32];
+  for (Eigen::Index o = 0; o < lda.projection.rows(); ++o) {
+    f << "projection," << cfg.columns.observed[static_cast<std::size_t>(o)];
+    for (Eigen::Index k = 0; k < lda.projection.cols(); ++k) {
+      std::snprintf(buf, sizeof buf, ",%.9g", lda.projection(o, k));
+      f << buf;
+    }
     f << "\n";
-    char buf[32];
-    for (Eigen::Index o = 0; o < lda.projection.rows(); ++o) {
-      f << "projection," << cfg.columns.observed[static_cast<std::size_t>(o)];
-      for (Eigen::Index k = 0; k < lda.projection.cols(); ++k) {
-        std::snprintf(buf, sizeof buf, ",%.9g", lda.projection(o, k));
+  }
+  f << "mean,xbar";
+  for (Eigen::Index o = 0; o < lda.mean.size(); ++o) {
+    std::snprintf(buf, sizeof buf, ",%.9g", lda.mean(o));
+    f << buf;
+  }
+  f << "\n";
+  for (std::size_t c = 0; c < bbip_model.class_names.size(); ++c) {
+    std::vector<Eigen::VectorXd> zs;
+    for (const auto* d : training) {
+      if (d->label != bbip_model.class_names[c]) continue;
+      for (Eigen::Index k = 0; k < d->observed.rows(); k += 4)
+        zs.push_back(lda.project(d->observed.row(k).transpose()));
+    }
+    if (zs.empty() || lda.projection.cols() == 0) continue;
+    Eigen::VectorXd mu = Eigen::VectorXd::Zero(zs[0].size());
+    for (const auto& z : zs)
+      mu += z;
+    mu /= static_cast<double>(zs.size());
+    Eigen::VectorXd sd = Eigen::VectorXd::Zero(mu.size());
+    for (const auto& z : zs)
+      sd += (z - mu).cwiseAbs2();
+    sd = (sd / static_cast<double>(zs.size())).cwiseSqrt();
+    const std::pair<const char*, const Eigen::VectorXd*> rows[] = {{"class_mean", &mu},
+                                                                   {"class_sd", &sd}};
+    for (const auto& [kind, v] : rows) {
+      f << kind << "," << bbip_model.class_names[c];
+      for (Eigen::Index k = 0; k < v->size(); ++k) {
+        std::snprintf(buf, sizeof buf, ",%.9g", (*v)(k));
         f << buf;
       }
       f << "\n";
     }
-    f << "mean,xbar";
-    for (Eigen::Index o = 0; o < lda.mean.size(); ++o) {
-      std::snprintf(buf, sizeof buf, ",%.9g", lda.mean(o));
-      f << buf;
-    }
-    f << "\n";
-    for (std::size_t c = 0; c < bbip_model.class_names.size(); ++c) {
-      std::vector<Eigen::VectorXd> zs;
-      for (const auto* d : training) {
-        if (d->label != bbip_model.class_names[c]) continue;
-        for (Eigen::Index k = 0; k < d->observed.rows(); k += 4)
-          zs.push_back(lda.project(d->observed.row(k).transpose()));
-      }
-      if (zs.empty() || lda.projection.cols() == 0) continue;
-      Eigen::VectorXd mu = Eigen::VectorXd::Zero(zs[0].size());
-      for (const auto& z : zs)
-        mu += z;
-      mu /= static_cast<double>(zs.size());
-      Eigen::VectorXd sd = Eigen::VectorXd::Zero(mu.size());
-      for (const auto& z : zs)
-        sd += (z - mu).cwiseAbs2();
-      sd = (sd / static_cast<double>(zs.size())).cwiseSqrt();
-      const std::pair<const char*, const Eigen::VectorXd*> rows[] = {{"class_mean", &mu},
-                                                                     {"class_sd", &sd}};
-      for (const auto& [kind, v] : rows) {
-        f << kind << "," << bbip_model.class_names[c];
-        for (Eigen::Index k = 0; k < v->size(); ++k) {
-          std::snprintf(buf, sizeof buf, ",%.9g", (*v)(k));
-          f << buf;
-        }
-        f << "\n";
-      }
+  }
+}
+
+}  // namespace
+
+int run_eval(const EvalOptions& opt) {
+  const auto t0 = Clock::now();
+  Evaluation ev;
+  ev.opt = opt;
+  ev.cfg = load_config(opt.config.empty() ? default_config_path() : opt.config);
+  ev.methods = checked_methods(opt.methods);
+  fs::create_directories(opt.out);
+  std::printf("bbip eval: reading %s\n", opt.data.string().c_str());
+  ev.data = read_dataset(opt.data, ev.cfg.columns, opt.test_dir.empty());
+  if (ev.data.classes.empty()) throw std::runtime_error(opt.data.string() + ": no class folders");
+  // The test set is read before anything is trained, so a bad --test-dir fails at once.
+  if (!opt.test_dir.empty()) ev.test_data = read_dataset(opt.test_dir, ev.cfg.columns, true);
+  train_models(ev, t0);
+  select_demos(ev);
+  ev.bbip_probs.resize(ev.tests.size());
+  for (const auto& m : ev.methods) {
+    if (m == "ProMP") {
+      ev.pred[m] = predict_promp(ev);
+    } else if (m == "LSTM") {
+      ev.pred[m] = predict_lstm(ev);
+    } else {
+      ev.pred[m] = predict_filter(ev, m);
     }
   }
+  write_per_demo(ev);
+  write_traces(ev);
+  write_lda(ev);
   std::printf("  predictions done in %.0f s; writing the report\n", seconds_since(t0));
   const std::string cmd = "/usr/bin/python3 " + quote(script_path("eval_report.py")) + " --eval " +
                           quote(opt.out) + (opt.figures ? "" : " --no-figures") +
-                          (cfg.robot.urdf.empty() ? "" : " --urdf " + quote(cfg.robot.urdf));
+                          (ev.cfg.robot.urdf.empty() ? "" : " --urdf " + quote(ev.cfg.robot.urdf));
   if (run_command(cmd) != 0) throw std::runtime_error("eval: the report script failed");
   std::printf("bbip eval: done in %.0f s; see %s\n", seconds_since(t0),
               (opt.out / "results.md").string().c_str());

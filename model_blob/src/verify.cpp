@@ -207,11 +207,36 @@ Status peek_dims(const std::uint8_t* data, std::size_t size, Dims* out) {
   return Status::kOk;
 }
 
-Status verify(const std::uint8_t* data, std::size_t size, const Expected* expected,
-              float* workspace, std::size_t workspace_floats, ModelView* out, Diagnostic* diag) {
-  if (diag != nullptr) *diag = Diagnostic{};
-  Dims d;
-  if (const Status st = peek_dims(data, size, &d); st != Status::kOk) return fail(st, diag);
+namespace {
+
+constexpr std::size_t kKnownCount = sizeof kKnown / sizeof kKnown[0];
+
+// The section table, once its bounds and CRC have been checked.
+struct Table {
+  const std::uint8_t* data = nullptr;
+  std::uint32_t total = 0, count = 0, offset = 0, end = 0;
+  Entry at(std::uint32_t i) const {
+    return read_entry(data + offset + static_cast<std::size_t>(i) * kSectionEntrySize);
+  }
+};
+
+// Where the sections this version knows are (after locate_sections()).
+struct Located {
+  bool have[kKnownCount] = {};
+  Entry found[kKnownCount] = {};
+  bool have_ensemble[kMaxClasses] = {};
+  Entry ensemble[kMaxClasses] = {};
+  const Entry& entry(std::uint32_t t) const { return found[known_index(t)]; }
+  bool has(std::uint32_t t) const { return have[known_index(t)]; }
+  bool shape(std::uint32_t t, std::uint32_t rows, std::uint32_t cols) const {
+    const Entry& e = entry(t);
+    return e.rows == rows && e.cols == cols;
+  }
+};
+
+// Header fields the dimensions do not cover, the total size, the table's bounds and CRC.
+Status check_header(const std::uint8_t* data, std::size_t size, const Dims& d, Table* t,
+                    Diagnostic* diag) {
   if (rd32(data + hdr::kHeaderSize) != kHeaderSize ||
       rd32(data + hdr::kScalarType) != static_cast<std::uint32_t>(ScalarType::kFloat32) ||
       d.classes == 0 || d.classes > kMaxClasses || d.observed == 0 || d.basis == 0 ||
@@ -221,7 +246,6 @@ Status verify(const std::uint8_t* data, std::size_t size, const Expected* expect
   }
   const std::uint32_t total = rd32(data + hdr::kTotalSize);
   if (total != size) return fail(Status::kSizeMismatch, diag);
-
   const std::uint32_t count = rd32(data + hdr::kSectionCount);
   const std::uint32_t table = rd32(data + hdr::kTableOffset);
   if (count > kMaxSections || table < kHeaderSize || table % 4 != 0 ||
@@ -229,20 +253,23 @@ Status verify(const std::uint8_t* data, std::size_t size, const Expected* expect
           total) {
     return fail(Status::kTableOutOfBounds, diag);
   }
-  const std::uint32_t table_end = table + count * kSectionEntrySize;
   if (crc32(data + table, static_cast<std::size_t>(count) * kSectionEntrySize) !=
       rd32(data + hdr::kTableCrc)) {
     return fail(Status::kTableCrcMismatch, diag);
   }
+  *t = Table{data, total, count, table, table + count * kSectionEntrySize};
+  return Status::kOk;
+}
 
-  // Structure of every section: bounds, alignment, size vs shape, overlap, duplicates.
-  for (std::uint32_t i = 0; i < count; ++i) {
-    const Entry e = read_entry(data + table + static_cast<std::size_t>(i) * kSectionEntrySize);
-    if (static_cast<std::uint64_t>(e.offset) + e.size > total) {
+// Structure of every section: bounds, alignment, size vs shape, overlap, duplicates, CRC.
+Status check_sections(const Table& t, Diagnostic* diag) {
+  for (std::uint32_t i = 0; i < t.count; ++i) {
+    const Entry e = t.at(i);
+    if (static_cast<std::uint64_t>(e.offset) + e.size > t.total) {
       return fail(Status::kSectionOutOfBounds, diag, e.tag, e.index);
     }
     if (e.offset % kAlignment != 0) return fail(Status::kSectionMisaligned, diag, e.tag, e.index);
-    if (e.size > 0 && (e.offset < table_end && e.offset + e.size > table)) {
+    if (e.size > 0 && (e.offset < t.end && e.offset + e.size > t.offset)) {
       return fail(Status::kSectionOverlap, diag, e.tag, e.index);
     }
     if (e.size > 0 && e.offset < kHeaderSize) {
@@ -265,7 +292,7 @@ Status verify(const std::uint8_t* data, std::size_t size, const Expected* expect
       if (want != e.size) return fail(Status::kSectionWrongSize, diag, e.tag, e.index);
     }
     for (std::uint32_t j = 0; j < i; ++j) {
-      const Entry f = read_entry(data + table + static_cast<std::size_t>(j) * kSectionEntrySize);
+      const Entry f = t.at(j);
       if (f.tag == e.tag && f.index == e.index) {
         return fail(Status::kDuplicateSection, diag, e.tag, e.index);
       }
@@ -274,55 +301,48 @@ Status verify(const std::uint8_t* data, std::size_t size, const Expected* expect
         return fail(Status::kSectionOverlap, diag, e.tag, e.index);
       }
     }
-    if (crc32(data + e.offset, e.size) != e.crc) {
+    if (crc32(t.data + e.offset, e.size) != e.crc) {
       return fail(Status::kSectionCrcMismatch, diag, e.tag, e.index);
     }
   }
+  return Status::kOk;
+}
 
-  // Locate the sections this version needs.
-  ModelView v;
-  v.major = rd16(data + hdr::kMajor);
-  v.minor = rd16(data + hdr::kMinor);
-  v.model_id = rd32(data + hdr::kTableCrc);
-  v.dims = d;
-  bool have_ensemble[kMaxClasses] = {};
-  bool have[sizeof kKnown / sizeof kKnown[0]] = {};
-  Entry ens[kMaxClasses] = {};
-  Entry found[sizeof kKnown / sizeof kKnown[0]] = {};
-  for (std::uint32_t i = 0; i < count; ++i) {
-    const Entry e = read_entry(data + table + static_cast<std::size_t>(i) * kSectionEntrySize);
-    for (std::size_t k = 0; k < sizeof kKnown / sizeof kKnown[0]; ++k) {
+// The sections this version needs, each once (the ensembles once per class).
+Status locate_sections(const Table& t, const Dims& d, Located* l, Diagnostic* diag) {
+  for (std::uint32_t i = 0; i < t.count; ++i) {
+    const Entry e = t.at(i);
+    for (std::size_t k = 0; k < kKnownCount; ++k) {
       if (kKnown[k].tag != e.tag) continue;
       if (kKnown[k].per_class) {
         if (e.index >= d.classes) return fail(Status::kInconsistentDims, diag, e.tag, e.index);
-        have_ensemble[e.index] = true;
-        ens[e.index] = e;
+        l->have_ensemble[e.index] = true;
+        l->ensemble[e.index] = e;
       } else {
         if (e.index != 0) return fail(Status::kInconsistentDims, diag, e.tag, e.index);
-        have[k] = true;
-        found[k] = e;
+        l->have[k] = true;
+        l->found[k] = e;
       }
     }
   }
-  for (std::size_t k = 0; k < sizeof kKnown / sizeof kKnown[0]; ++k) {
-    if (kKnown[k].required && !kKnown[k].per_class && !have[k]) {
+  for (std::size_t k = 0; k < kKnownCount; ++k) {
+    if (kKnown[k].required && !kKnown[k].per_class && !l->have[k]) {
       return fail(Status::kMissingSection, diag, kKnown[k].tag);
     }
   }
   for (std::uint32_t c = 0; c < d.classes; ++c) {
-    if (!have_ensemble[c]) return fail(Status::kMissingSection, diag, tag::kEnsemble, c);
+    if (!l->have_ensemble[c]) return fail(Status::kMissingSection, diag, tag::kEnsemble, c);
   }
-  auto entry = [&](std::uint32_t t) -> const Entry& { return found[known_index(t)]; };
-  auto has = [&](std::uint32_t t) { return have[known_index(t)]; };
-  auto shape = [&](std::uint32_t t, std::uint32_t rows, std::uint32_t cols) {
-    const Entry& e = entry(t);
-    return e.rows == rows && e.cols == cols;
-  };
+  return Status::kOk;
+}
 
-  // Dimensions: DIMS = [C, Do, Dc, B, k, E_0 .. E_{C-1}] must agree with the header.
+// Every section's shape against the dimensions (DIMS = [C, Do, Dc, B, k, E_0 .. E_{C-1}] must
+// agree with the header), and the names.
+Status check_shapes(const std::uint8_t* data, const Dims& d, const Located& l, ModelView* v,
+                    Diagnostic* diag) {
   const std::uint32_t nclasses = d.classes;
   {
-    const Entry& e = entry(tag::kDims);
+    const Entry& e = l.entry(tag::kDims);
     if (e.rows != 1 || e.cols != 5 + nclasses) {
       return fail(Status::kInconsistentDims, diag, tag::kDims);
     }
@@ -333,9 +353,9 @@ Status verify(const std::uint8_t* data, std::size_t size, const Expected* expect
     }
     std::uint64_t sum = 0;
     for (std::uint32_t c = 0; c < nclasses; ++c) {
-      v.members_per_class[c] = rd32(p + 20 + static_cast<std::size_t>(c) * 4u);
-      if (v.members_per_class[c] == 0) return fail(Status::kInconsistentDims, diag, tag::kDims);
-      sum += v.members_per_class[c];
+      v->members_per_class[c] = rd32(p + 20 + static_cast<std::size_t>(c) * 4u);
+      if (v->members_per_class[c] == 0) return fail(Status::kInconsistentDims, diag, tag::kDims);
+      sum += v->members_per_class[c];
     }
     if (sum != d.members) return fail(Status::kInconsistentDims, diag, tag::kDims);
   }
@@ -343,7 +363,7 @@ Status verify(const std::uint8_t* data, std::size_t size, const Expected* expect
   const std::uint32_t k = d.lda_rank;
   const std::uint32_t Do = d.observed;
   for (std::uint32_t c = 0; c < nclasses; ++c) {
-    if (ens[c].rows != v.members_per_class[c] || ens[c].cols != S) {
+    if (l.ensemble[c].rows != v->members_per_class[c] || l.ensemble[c].cols != S) {
       return fail(Status::kInconsistentDims, diag, tag::kEnsemble, c);
     }
   }
@@ -356,85 +376,96 @@ Status verify(const std::uint8_t* data, std::size_t size, const Expected* expect
       {tag::kLdaCoef, nclasses, k},     {tag::kLdaIntercept, 1, nclasses},
   };
   for (const auto& s : shapes) {
-    if (!shape(s.t, s.rows, s.cols)) return fail(Status::kInconsistentDims, diag, s.t);
+    if (!l.shape(s.t, s.rows, s.cols)) return fail(Status::kInconsistentDims, diag, s.t);
   }
-  const bool have_evidence_noise = has(tag::kEvidenceNoise);
-  if (have_evidence_noise && !shape(tag::kEvidenceNoise, Do, Do)) {
+  if (l.has(tag::kEvidenceNoise) && !l.shape(tag::kEvidenceNoise, Do, Do)) {
     return fail(Status::kInconsistentDims, diag, tag::kEvidenceNoise);
   }
-  {
-    const Entry& ne = entry(tag::kNames);
-    if (ne.rows != nclasses + d.dofs() || !valid_strings(data + ne.offset, ne.size, ne.rows)) {
-      return fail(Status::kInvalidValue, diag, tag::kNames);
+  const Entry& ne = l.entry(tag::kNames);
+  if (ne.rows != nclasses + d.dofs() || !valid_strings(data + ne.offset, ne.size, ne.rows)) {
+    return fail(Status::kInvalidValue, diag, tag::kNames);
+  }
+  const char* names = reinterpret_cast<const char*>(data + ne.offset);
+  std::uint32_t split = 0;  // byte offset of the first DoF name
+  for (std::uint32_t seen = 0; split < ne.size && seen < nclasses; ++split) {
+    if (names[split] == 0) ++seen;
+  }
+  v->class_names = StringsView(names, split, nclasses);
+  v->dof_names = StringsView(names + split, ne.size - split, d.dofs());
+  if (l.has(tag::kMetadata)) {
+    const Entry& me = l.entry(tag::kMetadata);
+    if (!valid_strings(data + me.offset, me.size, me.rows)) {
+      return fail(Status::kInvalidValue, diag, tag::kMetadata);
     }
-    const char* names = reinterpret_cast<const char*>(data + ne.offset);
-    std::uint32_t split = 0;  // byte offset of the first DoF name
-    for (std::uint32_t seen = 0; split < ne.size && seen < nclasses; ++split) {
-      if (names[split] == 0) ++seen;
-    }
-    v.class_names = StringsView(names, split, nclasses);
-    v.dof_names = StringsView(names + split, ne.size - split, d.dofs());
-    if (has(tag::kMetadata)) {
-      const Entry& me = entry(tag::kMetadata);
-      if (!valid_strings(data + me.offset, me.size, me.rows)) {
-        return fail(Status::kInvalidValue, diag, tag::kMetadata);
+    v->metadata = StringsView(reinterpret_cast<const char*>(data + me.offset), me.size, me.rows);
+  }
+  return Status::kOk;
+}
+
+// What the caller was built for.
+Status check_expected(const Expected* expected, const ModelView& v, Diagnostic* diag) {
+  if (expected == nullptr) return Status::kOk;
+  const Dims& x = expected->dims;
+  const Dims& d = v.dims;
+  if (x.classes != d.classes || x.observed != d.observed || x.controlled != d.controlled ||
+      x.basis != d.basis || x.members != d.members || x.lda_rank != d.lda_rank) {
+    return fail(Status::kDimensionMismatch, diag, tag::kDims);
+  }
+  if (expected->members_per_class != nullptr) {
+    for (std::uint32_t c = 0; c < d.classes; ++c) {
+      if (expected->members_per_class[c] != v.members_per_class[c]) {
+        return fail(Status::kDimensionMismatch, diag, tag::kDims, c);
       }
-      v.metadata = StringsView(reinterpret_cast<const char*>(data + me.offset), me.size, me.rows);
     }
   }
+  return Status::kOk;
+}
 
-  // What the caller was built for.
-  if (expected != nullptr) {
-    const Dims& x = expected->dims;
-    if (x.classes != d.classes || x.observed != d.observed || x.controlled != d.controlled ||
-        x.basis != d.basis || x.members != d.members || x.lda_rank != d.lda_rank) {
-      return fail(Status::kDimensionMismatch, diag, tag::kDims);
-    }
-    if (expected->members_per_class != nullptr) {
-      for (std::uint32_t c = 0; c < nclasses; ++c) {
-        if (expected->members_per_class[c] != v.members_per_class[c]) {
-          return fail(Status::kDimensionMismatch, diag, tag::kDims, c);
-        }
-      }
-    }
-  }
-
-  // Values: every float finite.
-  for (std::uint32_t i = 0; i < count; ++i) {
-    const Entry e = read_entry(data + table + static_cast<std::size_t>(i) * kSectionEntrySize);
+// Every float finite; then the views into the sections.
+Status check_finite_and_view(const Table& t, const Located& l, ModelView* v, Diagnostic* diag) {
+  for (std::uint32_t i = 0; i < t.count; ++i) {
+    const Entry e = t.at(i);
     if (e.type != static_cast<std::uint16_t>(ElementType::kFloat32) || find_known(e.tag) == nullptr)
       continue;
     for (std::uint32_t j = 0; j < e.size / 4; ++j) {
-      if (!finite(rdf(data + e.offset + static_cast<std::size_t>(j) * 4u))) {
+      if (!finite(rdf(t.data + e.offset + static_cast<std::size_t>(j) * 4u))) {
         return fail(Status::kNonFiniteValue, diag, e.tag, e.index);
       }
     }
   }
-  auto view = [&](std::uint32_t t) {
-    const Entry& e = entry(t);
-    return ArrayView<float>(data + e.offset, e.rows, e.cols);
+  auto view = [&](std::uint32_t tg) {
+    const Entry& e = l.entry(tg);
+    return ArrayView<float>(t.data + e.offset, e.rows, e.cols);
   };
-  v.basis = view(tag::kBasis);
-  v.priors = view(tag::kPriors);
-  v.measurement_noise = view(tag::kMeasurementNoise);
-  v.process_noise = view(tag::kProcessNoise);
-  v.lda_mean = view(tag::kLdaMean);
-  v.lda_projection = view(tag::kLdaProjection);
-  v.lda_coef = view(tag::kLdaCoef);
-  v.lda_intercept = view(tag::kLdaIntercept);
-  if (have_evidence_noise) v.evidence_noise = view(tag::kEvidenceNoise);
-  for (std::uint32_t c = 0; c < nclasses; ++c) {
-    v.ensemble[c] = ArrayView<float>(data + ens[c].offset, ens[c].rows, ens[c].cols);
+  v->basis = view(tag::kBasis);
+  v->priors = view(tag::kPriors);
+  v->measurement_noise = view(tag::kMeasurementNoise);
+  v->process_noise = view(tag::kProcessNoise);
+  v->lda_mean = view(tag::kLdaMean);
+  v->lda_projection = view(tag::kLdaProjection);
+  v->lda_coef = view(tag::kLdaCoef);
+  v->lda_intercept = view(tag::kLdaIntercept);
+  if (l.has(tag::kEvidenceNoise)) v->evidence_noise = view(tag::kEvidenceNoise);
+  for (std::uint32_t c = 0; c < v->dims.classes; ++c) {
+    const Entry& e = l.ensemble[c];
+    v->ensemble[c] = ArrayView<float>(t.data + e.offset, e.rows, e.cols);
   }
+  return Status::kOk;
+}
 
+// The values' meaning: a positive basis width, non-negative variances, normalised priors, R (and
+// the evidence noise) symmetric positive definite, Q symmetric positive semidefinite.
+Status check_values(const ModelView& v, float* workspace, std::size_t workspace_floats,
+                    Diagnostic* diag) {
+  const Dims& d = v.dims;
   if (!(v.basis[d.basis] > 0.0f)) return fail(Status::kInvalidValue, diag, tag::kBasis);
-  for (std::uint32_t c = 0; c < nclasses; ++c) {
+  for (std::uint32_t c = 0; c < d.classes; ++c) {
     if (v.priors(c, prior::kPhaseVariance) < 0.0f || v.priors(c, prior::kVelocityVariance) < 0.0f) {
       return fail(Status::kInvalidValue, diag, tag::kPriors, c);
     }
   }
   float psum = 0.0f;
-  for (std::uint32_t c = 0; c < nclasses; ++c) {
+  for (std::uint32_t c = 0; c < d.classes; ++c) {
     if (v.priors(c, prior::kClass) < 0.0f) {
       return fail(Status::kPriorsNotNormalised, diag, tag::kPriors);
     }
@@ -443,19 +474,18 @@ Status verify(const std::uint8_t* data, std::size_t size, const Expected* expect
   if (psum < 1.0f - 1e-5f || psum > 1.0f + 1e-5f) {
     return fail(Status::kPriorsNotNormalised, diag, tag::kPriors);
   }
-
-  // R (and the evidence noise, when present) symmetric positive definite: Cholesky in the
-  // caller's workspace.
+  // The Cholesky factors go in the caller's workspace.
+  const std::uint32_t Do = d.observed;
   if (workspace == nullptr || workspace_floats < verify_workspace_floats(Do)) {
     return fail(Status::kWorkspaceTooSmall, diag, tag::kMeasurementNoise);
   }
   if (!positive_definite(v.measurement_noise, Do, workspace)) {
     return fail(Status::kNoiseNotPositiveDefinite, diag, tag::kMeasurementNoise);
   }
-  if (have_evidence_noise && !positive_definite(v.evidence_noise, Do, workspace)) {
+  if (!v.evidence_noise.empty() && !positive_definite(v.evidence_noise, Do, workspace)) {
     return fail(Status::kNoiseNotPositiveDefinite, diag, tag::kEvidenceNoise);
   }
-  // Q symmetric positive semidefinite (the phase block is rank one by construction).
+  // The phase block of Q is rank one by construction.
   const auto& Q = v.process_noise;
   const float q00 = Q(0, 0), q01 = Q(0, 1), q10 = Q(1, 0), q11 = Q(1, 1);
   const float qs = (q01 < 0 ? -q01 : q01) + (q10 < 0 ? -q10 : q10);
@@ -463,7 +493,31 @@ Status verify(const std::uint8_t* data, std::size_t size, const Expected* expect
       q00 * q11 - q01 * q10 < -1e-6f * (q00 * q11 + q01 * q10)) {
     return fail(Status::kNoiseNotPositiveDefinite, diag, tag::kProcessNoise);
   }
+  return Status::kOk;
+}
 
+}  // namespace
+
+// In the order the header comment promises: nothing is read before the check that guards it.
+Status verify(const std::uint8_t* data, std::size_t size, const Expected* expected,
+              float* workspace, std::size_t workspace_floats, ModelView* out, Diagnostic* diag) {
+  if (diag != nullptr) *diag = Diagnostic{};
+  ModelView v;
+  Table table;
+  Located located;
+  Status st = peek_dims(data, size, &v.dims);
+  if (st != Status::kOk) return fail(st, diag);
+  st = check_header(data, size, v.dims, &table, diag);
+  if (st == Status::kOk) st = check_sections(table, diag);
+  if (st == Status::kOk) st = locate_sections(table, v.dims, &located, diag);
+  if (st == Status::kOk) st = check_shapes(data, v.dims, located, &v, diag);
+  if (st == Status::kOk) st = check_expected(expected, v, diag);
+  if (st == Status::kOk) st = check_finite_and_view(table, located, &v, diag);
+  if (st == Status::kOk) st = check_values(v, workspace, workspace_floats, diag);
+  if (st != Status::kOk) return st;
+  v.major = rd16(data + hdr::kMajor);
+  v.minor = rd16(data + hdr::kMinor);
+  v.model_id = rd32(data + hdr::kTableCrc);
   *out = v;
   return Status::kOk;
 }
