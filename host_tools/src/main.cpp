@@ -268,12 +268,15 @@ int run_replay(const ReplayArgs& a) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  CLI::App app{"bbip: Blending Bayesian Interaction Primitives, host tools"};
-  app.require_subcommand(1);
+namespace {
 
-  SynthOptions synth;
-  std::string synth_config;
+struct SynthArgs {
+  SynthOptions options;
+  std::string config;
+};
+
+CLI::App* add_synth(CLI::App& app, SynthArgs& a) {
+  SynthOptions& synth = a.options;
   auto* s = app.add_subcommand("synth", "write the simulated hug demonstration dataset");
   s->add_option("--out", synth.out, "output dataset directory")->required();
   s->add_option("--seed", synth.seed, "random seed (same seed, same bytes)")->capture_default_str();
@@ -293,43 +296,58 @@ int main(int argc, char** argv) {
   s->add_option("--unswitched", synth.unswitched_out,
                 "also write each switching demo's twin without the switch here (same person and "
                 "noise; for host_tools/scripts/switch_bound.py)");
-  s->add_option("--config", synth_config, "model config naming the robot (default: hug_default)");
+  s->add_option("--config", a.config, "model config naming the robot (default: hug_default)");
   s->add_flag("--overwrite", synth.overwrite,
               "replace an earlier bbip synth dataset in --out (and --unswitched); a folder that "
               "is not empty is refused otherwise");
 
-  std::string data_dir, data_config;
-  auto* d = app.add_subcommand("data", "read a dataset (validating every file) and summarise it");
-  d->add_option("--data", data_dir, "dataset directory")->required();
-  d->add_option("--config", data_config, "model config (default: hug_default)");
+  return s;
+}
 
-  std::string train_data, train_config, train_out;
+struct TrainArgs {
+  std::string data, config, out;
   bool single_class = false;
+};
+
+CLI::App* add_train(CLI::App& app, TrainArgs& a) {
   auto* t = app.add_subcommand("train", "learn a model from a dataset and write the blob");
-  t->add_option("--data", train_data, "dataset directory")->required();
-  t->add_option("--config", train_config, "model config (default: hug_default)");
-  t->add_option("--out", train_out, "output blob (the split manifest goes beside it)")->required();
-  t->add_flag("--single-class", single_class, "merge all classes: the plain BIP baseline");
+  t->add_option("--data", a.data, "dataset directory")->required();
+  t->add_option("--config", a.config, "model config (default: hug_default)");
+  t->add_option("--out", a.out, "output blob (the split manifest goes beside it)")->required();
+  t->add_flag("--single-class", a.single_class, "merge all classes: the plain BIP baseline");
+  return t;
+}
 
-  std::string inspect_path;
-  auto* in = app.add_subcommand("inspect", "print and verify a model blob (exit 1 if bad)");
-  in->add_option("blob", inspect_path, "model blob")->required();
+struct CodegenArgs {
+  std::string blob, out, name = "model";
+};
 
-  std::string cg_blob, cg_out, cg_name = "model";
+CLI::App* add_codegen(CLI::App& app, CodegenArgs& a) {
   auto* cg =
       app.add_subcommand("codegen", "generate model_dims.hpp and model_data.cpp from a blob");
-  cg->add_option("blob", cg_blob, "model blob")->required();
-  cg->add_option("--out", cg_out, "output directory")->required();
-  cg->add_option("--name", cg_name, "C++ namespace: bbip::model::<name>")->capture_default_str();
+  cg->add_option("blob", a.blob, "model blob")->required();
+  cg->add_option("--out", a.out, "output directory")->required();
+  cg->add_option("--name", a.name, "C++ namespace: bbip::model::<name>")->capture_default_str();
+  return cg;
+}
 
-  ReplayArgs rp;
-  auto* r = app.add_subcommand("replay", "run the firmware filter over recorded demos (120 Hz)");
+CLI::App* add_replay(CLI::App& app, ReplayArgs& rp) {
+  auto* r =
+      app.add_subcommand("replay", "run the firmware's controller over recorded demos (120 Hz)");
   r->add_option("--model", rp.model, "model blob")->required();
   r->add_option("--demo", rp.demo, "a demo CSV, or a directory of them")->required();
   r->add_option("--out", rp.out, "predictions CSV (a directory when --demo is one)")->required();
   bbip::host::add_filter_options(*r, rp.controller);
+  return r;
+}
 
-  EvalOptions ev;
+struct EvalArgs {
+  EvalOptions options;
+  bool no_figures = false;
+};
+
+CLI::App* add_eval(CLI::App& app, EvalArgs& a) {
+  EvalOptions& ev = a.options;
   auto* ev_cmd = app.add_subcommand(
       "eval", "the paper's Table II: B-BIP, BIP, ProMP and LSTM on validation and switching demos");
   ev_cmd->add_option("--data", ev.data, "dataset directory")->required();
@@ -352,20 +370,44 @@ int main(int argc, char** argv) {
       ->add_option("--filter-seed", ev.filter_seed,
                    "noise seed of the firmware filters (B-BIP, B-BIP-paper, BIP)")
       ->capture_default_str();
-  bool ev_no_figures = false;
-  ev_cmd->add_flag("--no-figures", ev_no_figures, "skip the figures");
+  ev_cmd->add_flag("--no-figures", a.no_figures, "skip the figures");
+  return ev_cmd;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"bbip: Blending Bayesian Interaction Primitives, host tools"};
+  app.require_subcommand(1);
+  SynthArgs synth;
+  auto* s = add_synth(app, synth);
+  std::string data_dir, data_config;
+  auto* d = app.add_subcommand("data", "read a dataset (validating every file) and summarise it");
+  d->add_option("--data", data_dir, "dataset directory")->required();
+  d->add_option("--config", data_config, "model config (default: hug_default)");
+  TrainArgs train;
+  auto* t = add_train(app, train);
+  std::string inspect_path;
+  auto* in = app.add_subcommand("inspect", "print and verify a model blob (exit 1 if bad)");
+  in->add_option("blob", inspect_path, "model blob")->required();
+  CodegenArgs cg;
+  auto* cg_cmd = add_codegen(app, cg);
+  ReplayArgs rp;
+  auto* r = add_replay(app, rp);
+  EvalArgs ev;
+  auto* ev_cmd = add_eval(app, ev);
 
   CLI11_PARSE(app, argc, argv);
   try {
-    if (*s) return run_synth(synth, synth_config);
+    if (*s) return run_synth(synth.options, synth.config);
     if (*d) return run_data(data_dir, data_config);
-    if (*t) return run_train(train_data, train_config, train_out, single_class);
+    if (*t) return run_train(train.data, train.config, train.out, train.single_class);
     if (*in) return run_inspect(inspect_path);
-    if (*cg) return run_codegen(cg_blob, cg_out, cg_name);
+    if (*cg_cmd) return run_codegen(cg.blob, cg.out, cg.name);
     if (*r) return run_replay(rp);
     if (*ev_cmd) {
-      ev.figures = !ev_no_figures;
-      return run_eval(ev);
+      ev.options.figures = !ev.no_figures;
+      return run_eval(ev.options);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bbip: error: %s\n", e.what());

@@ -203,29 +203,16 @@ std::vector<std::string> HugSimulator::header() const {
   return h;
 }
 
-GeneratedDemo HugSimulator::generate(std::uint64_t seed, const std::string& stream,
-                                     int person_index, int demo_index, int from_class, int to_class,
-                                     bool allow_glitch, double outlier_fraction) const {
-  const auto up = static_cast<std::uint64_t>(person_index);
-  const auto ud = static_cast<std::uint64_t>(demo_index);
-  const std::string pool = from_class == to_class ? "pool" : "switching-people";
-  RandomStream prng(stream_seed(seed, pool, up, 0, 0));
-  const Person person = draw_person(prng);
-  const std::string label = from_class == to_class
-                                ? classes()[static_cast<std::size_t>(from_class)]
-                                : classes()[static_cast<std::size_t>(from_class)] + "_to_" +
-                                      classes()[static_cast<std::size_t>(to_class)];
-
-  std::string stream_name = stream;
-  stream_name += '/';
-  stream_name += label;
-  for (std::uint64_t attempt = 0; attempt < 50; ++attempt) {
-    RandomStream r(stream_seed(seed, stream_name, up, ud, attempt));
-    // --- robot plan --------------------------------------------------------------------------
+// The steps of HugSimulator::generate (private helpers with the simulator's robot).
+struct HugSimulator::Impl {
+  // The robot's plan: duration, timing, and per arm a rest, via and wrap configuration for the
+  // class it starts in and the one it ends in.
+  static RobotPlan draw_plan(const HugSimulator& sim, RandomStream& r, int from_class, int to_class,
+                             double* duration) {
     RobotPlan plan;
-    const double duration = r.uniform(2.0, 5.0);
-    plan.t0 = r.uniform(0.0, 0.06) * duration;
-    plan.tm = r.uniform(0.72, 0.85) * duration;
+    *duration = r.uniform(2.0, 5.0);
+    plan.t0 = r.uniform(0.0, 0.06) * *duration;
+    plan.tm = r.uniform(0.72, 0.85) * *duration;
     plan.kappa = r.uniform(0.85, 1.15);
     plan.switching = from_class != to_class;
     if (plan.switching) {
@@ -235,7 +222,7 @@ GeneratedDemo HugSimulator::generate(std::uint64_t seed, const std::string& stre
       plan.switch_duration = r.uniform(0.9, 1.5);
     }
     for (int arm = 0; arm < 2; ++arm) {
-      const auto& chain = arm == 0 ? left_ : right_;
+      const auto& chain = arm == 0 ? sim.left_ : sim.right_;
       const Q7 mirror = arm == 0 ? Q7::Ones() : kMirror;
       const double amplitude = r.uniform(0.9, 1.1);
       Q7 rest_noise;
@@ -259,32 +246,40 @@ GeneratedDemo HugSimulator::generate(std::uint64_t seed, const std::string& stre
         p.via = clamp_to_limits(2.0 * open - 0.5 * (rest + wrap), chain);
       }
     }
-    // --- person, per demo --------------------------------------------------------------------
-    const double lag = std::max(0.03, person.lag + r.normal(0.03));
-    double wob_a[9], wob_f[9], wob_p[9];
-    for (int k = 0; k < 9; ++k) {
-      wob_a[k] = r.uniform(0.002, 0.006);
-      wob_f[k] = r.uniform(0.3, 1.2);
-      wob_p[k] = r.uniform(0.0, 2.0 * kPi);
+    return plan;
+  }
+
+  // One person in one demo: their body (Person), a reaction lag and the wobble of each marker.
+  struct DemoPerson {
+    const HugSimulator& sim;
+    const Person& person;
+    double lag = 0;
+    double wob_a[9] = {}, wob_f[9] = {}, wob_p[9] = {};
+
+    DemoPerson(const HugSimulator& s, const Person& p, RandomStream& r) : sim(s), person(p) {
+      lag = std::max(0.03, person.lag + r.normal(0.03));
+      for (int k = 0; k < 9; ++k) {
+        wob_a[k] = r.uniform(0.002, 0.006);
+        wob_f[k] = r.uniform(0.3, 1.2);
+        wob_p[k] = r.uniform(0.0, 2.0 * kPi);
+      }
     }
-    const bool glitch = allow_glitch && r.uniform() < outlier_fraction;
 
     // The person at frame i, responding to robot plan `pl` (the real one, or its unswitched
     // twin); `committed`/`committed_rate` carry the hands' commitment from frame to frame.
-    auto person_frame = [&](const RobotPlan& pl, double t, int i,
-                            double(&committed)[2][kPlacements],
-                            double(&committed_rate)[2][kPlacements], const double(&noise)[9],
-                            double(&obs)[9]) {
+    void frame(const RobotPlan& pl, double t, int i, double (&committed)[2][kPlacements],
+               double (&committed_rate)[2][kPlacements], const double (&noise)[9],
+               double (&obs)[9]) const {
       // The person responds to where the robot was `lag` seconds ago.
       const double tl = t - lag;
       Q7 lql, lqr;
       pl.q(tl, lql, lqr);
       const double s = std::pow(pl.sigma(tl), person.gamma);
-      const double zl = fw::tip_position(left_, lql)(2);
-      const double zr = fw::tip_position(right_, lqr)(2);
-      const double span = wrap_z_high_ - wrap_z_low_;
-      const double a_left = std::clamp((zl - wrap_z_low_) / span, 0.0, 1.0);
-      const double a_right = std::clamp((zr - wrap_z_low_) / span, 0.0, 1.0);
+      const double zl = fw::tip_position(sim.left_, lql)(2);
+      const double zr = fw::tip_position(sim.right_, lqr)(2);
+      const double span = sim.wrap_z_high_ - sim.wrap_z_low_;
+      const double a_left = std::clamp((zl - sim.wrap_z_low_) / span, 0.0, 1.0);
+      const double a_right = std::clamp((zr - sim.wrap_z_low_) / span, 0.0, 1.0);
 
       const double xc = person.distance + 0.11 - person.lean * s;
       const double yc = person.y_offset;
@@ -304,8 +299,8 @@ GeneratedDemo HugSimulator::generate(std::uint64_t seed, const std::string& stre
           } else {  // semi-implicit Euler at the frame rate (omega dt = 0.07: stable)
             wd[k] +=
                 (kCommitOmega * kCommitOmega * (perceived[k] - w[k]) - 2.0 * kCommitOmega * wd[k]) /
-                rate_hz_;
-            w[k] += wd[k] / rate_hz_;
+                sim.rate_hz_;
+            w[k] += wd[k] / sim.rate_hz_;
           }
         }
         V3 target = V3::Zero();
@@ -332,18 +327,95 @@ GeneratedDemo HugSimulator::generate(std::uint64_t seed, const std::string& stre
                                wrist[0](2), wrist[1](0), wrist[1](1), wrist[1](2)};
       for (int k = 0; k < 9; ++k)
         obs[k] = clean[k] + wob_a[k] * std::sin(2.0 * kPi * wob_f[k] * t + wob_p[k]) + noise[k];
-    };
-    // One row of a demo table: t, the 9 observed columns, the 14 joints.
-    auto put_row = [](Eigen::MatrixXd& table, int i, double t, const double(&obs)[9],
-                      const Q7& q_left, const Q7& q_right) {
-      table(i, 0) = t;
-      for (int k = 0; k < 9; ++k)
-        table(i, 1 + k) = obs[k];
-      for (int j = 0; j < 7; ++j) {
-        table(i, 10 + j) = q_left(j);
-        table(i, 17 + j) = q_right(j);
+    }
+  };
+
+  // The commanded motion's arm-arm clearance and joint speed over the demo.
+  struct Limits {
+    double min_clear = 1e9;
+    double max_ratio = 0.0;
+    Q7 prev_l = Q7::Zero(), prev_r = Q7::Zero();
+    fw::ChainFrames<double, 7> fl, fr;
+
+    void add(const HugSimulator& sim, int i, const Q7& ql, const Q7& qr) {
+      fw::forward_kinematics(sim.left_, ql, fl);
+      fw::forward_kinematics(sim.right_, qr, fr);
+      for (const auto& cl : sim.left_caps_) {
+        V3 a1, b1;
+        fw::capsule_in_root(fl, cl, a1, b1);
+        for (const auto& cr : sim.right_caps_) {
+          V3 a2, b2;
+          fw::capsule_in_root(fr, cr, a2, b2);
+          min_clear = std::min(min_clear, capsule_clearance(a1, b1, cl.radius, a2, b2, cr.radius));
+        }
       }
-    };
+      if (i > 0) {
+        for (int j = 0; j < 7; ++j) {
+          const auto uj = static_cast<std::size_t>(j);
+          max_ratio = std::max(
+              max_ratio, std::abs(ql(j) - prev_l(j)) * sim.rate_hz_ / sim.left_.limit[uj].velocity);
+          max_ratio = std::max(max_ratio, std::abs(qr(j) - prev_r(j)) * sim.rate_hz_ /
+                                              sim.right_.limit[uj].velocity);
+        }
+      }
+      prev_l = ql;
+      prev_r = qr;
+    }
+  };
+
+  // One row of a demo table: t, the 9 observed columns, the 14 joints.
+  static void put_row(Eigen::MatrixXd& table, int i, double t, const double (&obs)[9],
+                      const Q7& q_left, const Q7& q_right) {
+    table(i, 0) = t;
+    for (int k = 0; k < 9; ++k)
+      table(i, 1 + k) = obs[k];
+    for (int j = 0; j < 7; ++j) {
+      table(i, 10 + j) = q_left(j);
+      table(i, 17 + j) = q_right(j);
+    }
+  }
+
+  static void inject_glitch(const HugSimulator& sim, RandomStream& r, int frames,
+                            GeneratedDemo& out) {
+    // A glitching marker: one coordinate jumps 0.5-1.0 m for 4-12 frames (a marker swapped
+    // with another or a reflection picked up), the kind of outlier the trainer's 4-sigma rule
+    // removes. (A smaller jump can lie inside 4 sd of the between-person spread, e.g. head
+    // height, and is then no outlier by the paper's definition.)
+    const int col = r.integer(0, 8);
+    const int len = r.integer(4, 12);
+    const int start = r.integer(frames / 5, (4 * frames) / 5 - len);
+    const double off = (r.uniform() < 0.5 ? -1.0 : 1.0) * r.uniform(0.5, 1.0);
+    for (int i = start; i < start + len; ++i)
+      out.table(i, 1 + col) += off;
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%s@%.3fs+%d",
+                  sim.header()[static_cast<std::size_t>(col) + 1].c_str(),
+                  static_cast<double>(start) / sim.rate_hz_, len);
+    out.truth.glitch = buf;
+  }
+};
+
+GeneratedDemo HugSimulator::generate(std::uint64_t seed, const std::string& stream,
+                                     int person_index, int demo_index, int from_class, int to_class,
+                                     bool allow_glitch, double outlier_fraction) const {
+  const auto up = static_cast<std::uint64_t>(person_index);
+  const auto ud = static_cast<std::uint64_t>(demo_index);
+  const std::string pool = from_class == to_class ? "pool" : "switching-people";
+  RandomStream prng(stream_seed(seed, pool, up, 0, 0));
+  const Person person = draw_person(prng);
+  const auto& names = classes();
+  const std::string label = from_class == to_class
+                                ? names[static_cast<std::size_t>(from_class)]
+                                : names[static_cast<std::size_t>(from_class)] + "_to_" +
+                                      names[static_cast<std::size_t>(to_class)];
+  const std::string stream_name = stream + "/" + label;
+  for (std::uint64_t attempt = 0; attempt < 50; ++attempt) {
+    RandomStream r(stream_seed(seed, stream_name, up, ud, attempt));
+    double duration = 0;
+    const RobotPlan plan = Impl::draw_plan(*this, r, from_class, to_class, &duration);
+    const Impl::DemoPerson who(*this, person, r);
+    const bool glitch = allow_glitch && r.uniform() < outlier_fraction;
+
     const int frames = static_cast<int>(std::lround(duration * rate_hz_)) + 1;
     GeneratedDemo out;
     out.table.resize(frames, 1 + 9 + 14);
@@ -354,10 +426,7 @@ GeneratedDemo HugSimulator::generate(std::uint64_t seed, const std::string& stre
     Eigen::MatrixXd twin;
     if (plan.switching) twin.resize(frames, 1 + 9 + 14);
     double twin_committed[2][kPlacements] = {}, twin_committed_rate[2][kPlacements] = {};
-    double min_clear = 1e9;
-    double max_ratio = 0.0;
-    Q7 prev_l = Q7::Zero(), prev_r = Q7::Zero();
-    fw::ChainFrames<double, 7> fl, fr;
+    Impl::Limits limits;
     // The placement a hand is committed to, and its rate: it follows the perceived placement
     // through a critically damped second-order response, so a change of mind moves the hand
     // like a reach (about 0.6 s, peak speed ~1 m/s for 35 cm), not in one frame.
@@ -366,76 +435,36 @@ GeneratedDemo HugSimulator::generate(std::uint64_t seed, const std::string& stre
       const double t = static_cast<double>(i) / rate_hz_;
       Q7 ql, qr;
       plan.q(t, ql, qr);
-      // Arm-arm clearance on the commanded configuration.
-      fw::forward_kinematics(left_, ql, fl);
-      fw::forward_kinematics(right_, qr, fr);
-      for (const auto& cl : left_caps_) {
-        V3 a1, b1;
-        fw::capsule_in_root(fl, cl, a1, b1);
-        for (const auto& cr : right_caps_) {
-          V3 a2, b2;
-          fw::capsule_in_root(fr, cr, a2, b2);
-          min_clear = std::min(min_clear, capsule_clearance(a1, b1, cl.radius, a2, b2, cr.radius));
-        }
-      }
-      if (i > 0) {
-        for (int j = 0; j < 7; ++j) {
-          const auto uj = static_cast<std::size_t>(j);
-          max_ratio = std::max(max_ratio,
-                               std::abs(ql(j) - prev_l(j)) * rate_hz_ / left_.limit[uj].velocity);
-          max_ratio = std::max(max_ratio,
-                               std::abs(qr(j) - prev_r(j)) * rate_hz_ / right_.limit[uj].velocity);
-        }
-      }
-      prev_l = ql;
-      prev_r = qr;
-
+      limits.add(*this, i, ql, qr);
       // The motion-capture noise (1 mm) is drawn once per frame, so the unswitched twin below
       // sees the same noise.
       double noise[9];
       for (double& v : noise)
         v = r.normal(0.001);
       double obs[9];
-      person_frame(plan, t, i, committed, committed_rate, noise, obs);
+      who.frame(plan, t, i, committed, committed_rate, noise, obs);
       if (plan.switching) {
         double twin_obs[9];
-        person_frame(unswitched, t, i, twin_committed, twin_committed_rate, noise, twin_obs);
+        who.frame(unswitched, t, i, twin_committed, twin_committed_rate, noise, twin_obs);
         Q7 tl, tr;
         unswitched.q(t, tl, tr);
-        put_row(twin, i, t, twin_obs, tl, tr);
+        Impl::put_row(twin, i, t, twin_obs, tl, tr);
       }
-      put_row(out.table, i, t, obs, ql, qr);
+      Impl::put_row(out.table, i, t, obs, ql, qr);
     }
     // Arms closer than 2 cm, or a joint faster than its URDF velocity limit: draw it again.
-    if (min_clear < 0.02 || max_ratio > 1.0) continue;
+    if (limits.min_clear < 0.02 || limits.max_ratio > 1.0) continue;
     out.unswitched = std::move(twin);
-
     out.truth.label = label;
     out.truth.duration_s = duration;
-    out.truth.lag_s = lag;
+    out.truth.lag_s = who.lag;
     out.truth.height_m = person.height;
     out.truth.distance_m = person.distance;
     out.truth.arm_length_m = person.arm_length;
     out.truth.switch_phase = plan.switching ? plan.sigma(plan.switch_t) : -1.0;
-    out.truth.min_arm_clearance_m = min_clear;
-    out.truth.max_speed_ratio = max_ratio;
-    if (glitch) {
-      // A glitching marker: one coordinate jumps 0.5-1.0 m for 4-12 frames (a marker swapped
-      // with another or a reflection picked up), the kind of outlier the trainer's 4-sigma rule
-      // removes. (A smaller jump can lie inside 4 sd of the between-person spread, e.g. head
-      // height, and is then no outlier by the paper's definition.)
-      const int col = r.integer(0, 8);
-      const int len = r.integer(4, 12);
-      const int start = r.integer(frames / 5, (4 * frames) / 5 - len);
-      const double off = (r.uniform() < 0.5 ? -1.0 : 1.0) * r.uniform(0.5, 1.0);
-      for (int i = start; i < start + len; ++i)
-        out.table(i, 1 + col) += off;
-      char buf[96];
-      std::snprintf(buf, sizeof buf, "%s@%.3fs+%d",
-                    header()[static_cast<std::size_t>(col) + 1].c_str(),
-                    static_cast<double>(start) / rate_hz_, len);
-      out.truth.glitch = buf;
-    }
+    out.truth.min_arm_clearance_m = limits.min_clear;
+    out.truth.max_speed_ratio = limits.max_ratio;
+    if (glitch) Impl::inject_glitch(*this, r, frames, out);
     return out;
   }
   throw std::runtime_error("synth: could not draw a demo within clearance and speed limits for " +

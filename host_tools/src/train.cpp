@@ -249,18 +249,13 @@ std::vector<std::size_t> find_outliers(const std::vector<const Demo*>& demos, do
   return out;
 }
 
-TrainedModel train(const Dataset& data, const Config& config, const TrainOptions& options,
-                   TrainReport* report) {
-  const auto start = std::chrono::steady_clock::now();
-  const TrainSettings& ts = config.train;
-  TrainReport rep;
-  rep.demos_read = data.demos.size();
-  const Eigen::Index Do = static_cast<Eigen::Index>(config.columns.observed.size());
-  const Eigen::Index Dc = static_cast<Eigen::Index>(config.columns.controlled.size());
-  const Eigen::Index D = Do + Dc;
-  const int B = ts.basis_count;
+namespace {
 
-  // 1) Outliers per class, 2) seeded split per class.
+// Outliers dropped per class, then a seeded split of the rest into training and validation demos
+// (TrainReport::split); returns the training demos per class.
+std::map<std::string, std::vector<const Demo*>> split_classes(const Dataset& data,
+                                                              const TrainSettings& ts,
+                                                              TrainReport& rep) {
   std::map<std::string, std::vector<const Demo*>> train_by_class;
   for (const auto& cls : data.classes) {
     const auto demos = data.demos_of(cls);
@@ -292,27 +287,31 @@ TrainedModel train(const Dataset& data, const Config& config, const TrainOptions
     train_by_class[cls] = tr;
   }
 
-  TrainedModel m;
-  m.observed_names = config.columns.observed;
-  m.controlled_names = config.columns.controlled;
-  m.basis = B;
-  m.basis_centres = default_basis_centres(B);
-  m.basis_width = ts.basis_width;
-  if (options.single_class) {
-    m.class_names = {"all"};
-  } else {
-    m.class_names = data.classes;
-  }
-  const auto C = static_cast<Eigen::Index>(m.class_names.size());
+  return train_by_class;
+}
 
-  // 3) Basis fit per training demo (double), residuals for R.
+// The basis fit of every training demo (double): one member each, its weights DoF-major, and the
+// mean squared fit residual per DoF.
+struct Members {
+  std::vector<std::vector<const Demo*>> demos;        // per class
+  std::vector<std::vector<Eigen::VectorXd>> weights;  // per class, per member
+  Eigen::VectorXd residual_ms;
+};
+
+Members fit_members(const Dataset& data, const TrainSettings& ts, const TrainOptions& options,
+                    const std::map<std::string, std::vector<const Demo*>>& train_by_class,
+                    const TrainedModel& m, Eigen::Index D) {
+  const auto C = static_cast<std::size_t>(m.class_names.size());
+  Members out;
+  out.demos.resize(C);
+  out.weights.resize(C);
+  auto& members = out.demos;
+  auto& weights = out.weights;
   Eigen::VectorXd res_sum = Eigen::VectorXd::Zero(D);
   std::size_t n_fit = 0;
-  std::vector<std::vector<const Demo*>> members(static_cast<std::size_t>(C));
-  std::vector<std::vector<Eigen::VectorXd>> weights(static_cast<std::size_t>(C));
   for (std::size_t c = 0; c < data.classes.size(); ++c) {
     const std::size_t target = options.single_class ? 0 : c;
-    for (const auto* d : train_by_class[data.classes[c]]) {
+    for (const auto* d : train_by_class.at(data.classes[c])) {
       Eigen::MatrixXd all(d->observed.rows(), D);
       all << d->observed, d->controlled;
       Eigen::VectorXd rms;
@@ -324,12 +323,18 @@ TrainedModel train(const Dataset& data, const Config& config, const TrainOptions
       members[target].push_back(d);
     }
   }
-  const Eigen::VectorXd res_ms = res_sum / static_cast<double>(n_fit);
-  rep.fit_rms = res_ms.cwiseSqrt();
-  rep.dof_names = m.observed_names;
-  rep.dof_names.insert(rep.dof_names.end(), m.controlled_names.begin(), m.controlled_names.end());
+  out.residual_ms = res_sum / static_cast<double>(n_fit);
+  return out;
+}
 
-  // 4) Priors, ensembles.
+// Class priors from the demo counts, phase priors, and per class the ensemble: one member per
+// training demo (a deterministic subsample over capacity), phase ~ N(0, prior variance), its own
+// demo's phase velocity and weights.
+void build_ensembles(const TrainSettings& ts, const Members& mem, TrainedModel& m, Eigen::Index D,
+                     int B) {
+  const auto C = static_cast<Eigen::Index>(m.class_names.size());
+  const auto& members = mem.demos;
+  const auto& weights = mem.weights;
   m.class_priors.resize(C);
   m.phase_priors.resize(C, 4);
   double total_demos = 0;
@@ -338,8 +343,8 @@ TrainedModel train(const Dataset& data, const Config& config, const TrainOptions
   RandomStream phase_rng(class_seed(ts.split_seed, "phase", 2));
   const int S = blob::state::size(static_cast<int>(D), static_cast<int>(B));
   for (Eigen::Index c = 0; c < C; ++c) {
-    auto& list = members[static_cast<std::size_t>(c)];
-    auto& w = weights[static_cast<std::size_t>(c)];
+    const auto& list = members[static_cast<std::size_t>(c)];
+    const auto& w = weights[static_cast<std::size_t>(c)];
     m.class_priors(c) = static_cast<double>(list.size()) / total_demos;
     Eigen::VectorXd vel(static_cast<Eigen::Index>(list.size()));
     for (std::size_t i = 0; i < list.size(); ++i) {
@@ -370,16 +375,13 @@ TrainedModel train(const Dataset& data, const Config& config, const TrainOptions
     }
     m.ensembles.push_back(ens);
   }
+}
 
-  // 5) Noise.
-  m.measurement_noise = (ts.measurement_noise_scale * res_ms.head(Do)).asDiagonal();
-  // The class evidence looks at one frame at a time, so it takes the residual as it is (floored
-  // at (1 um)^2 so that a perfectly fitted DoF still gives a positive definite matrix).
-  m.evidence_noise = res_ms.head(Do).cwiseMax(1e-12).asDiagonal();
-  m.process_noise << 0.25, 0.5, 0.5, 1.0;
-  m.process_noise *= ts.process_noise;
-
-  // 6) LDA on every observed training frame; priors from demo counts (paper).
+// The LDA on every observed training frame, priors from the demo counts (paper); rank 0 for one
+// class (plain BIP: the posterior is 1 for every observation).
+void fit_class_lda(const Members& mem, TrainedModel& m, Eigen::Index Do) {
+  const auto C = static_cast<Eigen::Index>(m.class_names.size());
+  const auto& members = mem.demos;
   if (C >= 2) {
     Eigen::Index frames = 0;
     for (const auto& list : members) {
@@ -405,6 +407,43 @@ TrainedModel train(const Dataset& data, const Config& config, const TrainOptions
     m.lda.coef = Eigen::MatrixXd::Zero(1, 0);
     m.lda.intercept = Eigen::VectorXd::Zero(1);
   }
+}
+
+}  // namespace
+
+TrainedModel train(const Dataset& data, const Config& config, const TrainOptions& options,
+                   TrainReport* report) {
+  const auto start = std::chrono::steady_clock::now();
+  const TrainSettings& ts = config.train;
+  TrainReport rep;
+  rep.demos_read = data.demos.size();
+  const Eigen::Index Do = static_cast<Eigen::Index>(config.columns.observed.size());
+  const Eigen::Index Dc = static_cast<Eigen::Index>(config.columns.controlled.size());
+  const Eigen::Index D = Do + Dc;
+  const int B = ts.basis_count;
+  const auto train_by_class = split_classes(data, ts, rep);
+
+  TrainedModel m;
+  m.observed_names = config.columns.observed;
+  m.controlled_names = config.columns.controlled;
+  m.basis = B;
+  m.basis_centres = default_basis_centres(B);
+  m.basis_width = ts.basis_width;
+  m.class_names = options.single_class ? std::vector<std::string>{"all"} : data.classes;
+  const Members mem = fit_members(data, ts, options, train_by_class, m, D);
+  rep.fit_rms = mem.residual_ms.cwiseSqrt();
+  rep.dof_names = m.observed_names;
+  rep.dof_names.insert(rep.dof_names.end(), m.controlled_names.begin(), m.controlled_names.end());
+  build_ensembles(ts, mem, m, D, B);
+  // R is the residual inflated (filter.measurement_noise_scale). The class evidence looks at one
+  // frame at a time, so it takes the residual as it is (floored at (1 um)^2 so that a perfectly
+  // fitted DoF still gives a positive definite matrix).
+  const Eigen::VectorXd res = mem.residual_ms.head(Do);
+  m.measurement_noise = (ts.measurement_noise_scale * res).asDiagonal();
+  m.evidence_noise = res.cwiseMax(1e-12).asDiagonal();
+  m.process_noise << 0.25, 0.5, 0.5, 1.0;
+  m.process_noise *= ts.process_noise;
+  fit_class_lda(mem, m, Do);
   m.metadata = {"trainer=bbip " + std::string("0.1.0"), "dataset=" + data.root.filename().string(),
                 "config=" + config.path.filename().string(),
                 "split_seed=" + std::to_string(ts.split_seed),
