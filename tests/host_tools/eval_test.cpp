@@ -112,17 +112,22 @@ TEST(ReplayEngine, FeedsEveryFrameOfADemoWithRoundedTimestamps) {
   }
 }
 
+// The toy's model with `basis` basis functions of width `width`.
+TrainedModel toy_model(const Toy& t, int basis, double width) {
+  Config cfg;
+  cfg.columns = {{"o0", "o1"}, {"c0", "c1", "c2"}};
+  cfg.train.basis_count = basis;
+  cfg.train.basis_width = width;
+  TrainReport rep;
+  return train(t.data, cfg, {}, &rep);
+}
+
 // A model of other dimensions (2 classes, 2+3 DoFs, 5 basis) replays in the same binary, with
 // names and sizes from its blob.
 TEST(ReplayEngine, ReplaysAModelOfAnyDimensions) {
   const auto dir = scratch("dims");
   const Toy t = toy(dir, 2);
-  Config cfg;
-  cfg.columns = {{"o0", "o1"}, {"c0", "c1", "c2"}};
-  cfg.train.basis_count = 5;
-  cfg.train.basis_width = 0.03;
-  TrainReport rep;
-  const auto model = train(t.data, cfg, {}, &rep);
+  const auto model = toy_model(t, 5, 0.03);
   const auto engine = make_replay_engine(model.to_blob(), bbip::fw::ControllerConfig{});
   EXPECT_EQ(engine->controlled_names(), (std::vector<std::string>{"c0", "c1", "c2"}));
   EXPECT_EQ(engine->class_names().size(), 2u);
@@ -137,12 +142,7 @@ TEST(ReplayEngine, ReplaysAModelOfAnyDimensions) {
 TEST(ReplayEngine, RefusesAModelBeyondItsCapacities) {
   const auto dir = scratch("too_big");
   const Toy t = toy(dir, 2);
-  Config cfg;
-  cfg.columns = {{"o0", "o1"}, {"c0", "c1", "c2"}};
-  cfg.train.basis_count = 40;
-  cfg.train.basis_width = 0.001;
-  TrainReport rep;
-  const auto model = train(t.data, cfg, {}, &rep);
+  const auto model = toy_model(t, 40, 0.001);
   try {
     make_replay_engine(model.to_blob(), bbip::fw::ControllerConfig{});
     FAIL() << "a 40-basis model loaded";
