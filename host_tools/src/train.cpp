@@ -12,6 +12,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "bbip/fw/basis.hpp"
 #include "bbip/host/random.hpp"
 
 namespace bbip::host {
@@ -102,11 +103,10 @@ Eigen::VectorXd default_basis_centres(int count) {
 Eigen::MatrixXd basis_matrix(const Eigen::VectorXd& phases, const Eigen::VectorXd& centres,
                              double width) {
   Eigen::MatrixXd phi(phases.size(), centres.size());
+  const double inv_two_width = 1.0 / (2.0 * width);
   for (Eigen::Index i = 0; i < phases.size(); ++i) {
-    for (Eigen::Index b = 0; b < centres.size(); ++b) {
-      const double d = phases(i) - centres(b);
-      phi(i, b) = std::exp(-d * d / (2.0 * width));
-    }
+    for (Eigen::Index b = 0; b < centres.size(); ++b)
+      phi(i, b) = fw::gaussian_basis(phases(i), centres(b), inv_two_width);
   }
   return phi;
 }

@@ -9,6 +9,15 @@
 
 namespace bbip::fw {
 
+// One basis function's value at `phase`: exp(-(phase - centre)^2 x inv_two_width), with
+// inv_two_width = 1 / 2w. The one basis function of the project: the filter's (float) and the
+// trainer's basis fit (double, host_tools/src/train.cpp).
+template <typename Scalar>
+Scalar gaussian_basis(Scalar phase, Scalar centre, Scalar inv_two_width) {
+  const Scalar d = phase - centre;
+  return detmath::exp(-(d * d) * inv_two_width);
+}
+
 template <typename Shape, typename Scalar>
 class Basis {
  public:
@@ -22,10 +31,8 @@ class Basis {
 
   // phi[0..basis()) at `phase`.
   void at(const Shape& sh, Scalar phase, Scalar* phi) const {
-    for (int b = 0; b < sh.basis(); ++b) {
-      const Scalar d = phase - centre_[b];
-      phi[b] = detmath::exp(-(d * d) * inv_two_width_);
-    }
+    for (int b = 0; b < sh.basis(); ++b)
+      phi[b] = gaussian_basis(phase, centre_[b], inv_two_width_);
   }
 
  private:
