@@ -67,6 +67,8 @@ bbip_add_gtest(kinematics_test LABELS kinematics SOURCES firmware/kinematics_tes
 target_include_directories(kinematics_test SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(kinematics_test PRIVATE ${orocos_kdl_LIBRARIES})
 bbip_add_gtest(dataset_test LABELS dataset SOURCES host_tools/dataset_test.cpp)
+# Issue 20 (the learning core on other data): one set of defaults, the config's form and units.
+bbip_add_gtest(config_test LABELS data SOURCES host_tools/config_test.cpp)
 bbip_add_gtest(synth_test LABELS synth SOURCES host_tools/synth_test.cpp)
 
 # The command line end to end: a small simulated dataset, read back through `bbip data`.
@@ -243,6 +245,12 @@ add_test(NAME eval.reduced_hug
 set_tests_properties(eval.other_dimensions eval.reduced_hug PROPERTIES LABELS eval TIMEOUT 900
   RUN_SERIAL TRUE)
 set_tests_properties(eval.other_dimensions PROPERTIES LABELS "eval;architecture")
+# --test-dir trains on every demo it is given; the report's unit comes from the config.
+add_test(NAME data.eval_test_dir_trains_on_every_demo
+  COMMAND ${BBIP_CLI}/eval_test_dir.sh $<TARGET_FILE:bbip> ${BBIP_EXPECT_RUN}
+          $<TARGET_FILE:make_toy_dataset> ${_eval}/test_dir)
+set_tests_properties(data.eval_test_dir_trains_on_every_demo PROPERTIES LABELS "data;eval"
+  TIMEOUT 600)
 set_tests_properties(eval.reduced_hug PROPERTIES FIXTURES_SETUP reduced_hug)
 # Bad input to the evaluator: a --test-dir with a non-finite value fails with the located message
 # (exit code 1) before anything is trained; an unknown method is named.

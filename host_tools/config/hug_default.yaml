@@ -8,6 +8,7 @@ dataset:
   # The robot's joints, named as in the robot's URDF (radians).
   controlled: [left_s0, left_s1, left_e0, left_e1, left_w0, left_w1, left_w2,
                right_s0, right_s1, right_e0, right_e1, right_w0, right_w1, right_w2]
+  units: {observed: m, controlled: rad}   # for the reports
 
 robot:
   # Relative paths are resolved against this file's folder.

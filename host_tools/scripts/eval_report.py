@@ -115,6 +115,8 @@ def main():
     ap.add_argument("--eval", required=True)
     ap.add_argument("--no-figures", action="store_true")
     ap.add_argument("--urdf", help="the robot's URDF: report commanded joint speeds")
+    ap.add_argument("--unit", default="",
+                    help="the controlled columns' unit (the config's dataset.units), e.g. rad")
     a = ap.parse_args()
     per, tenths = load_per_demo(os.path.join(a.eval, "per_demo.csv"))
     methods = [m for m in ORDER if m in per] + [m for m in per if m not in ORDER]
@@ -168,9 +170,10 @@ def main():
                    ("command_speed_non_switching", os.path.join(traces, "non_switching"))):
         if a.urdf and glob.glob(os.path.join(d, "*.csv")):
             results[key] = command_speed.speeds_of_dirs([d], command_speed.urdf_limits(a.urdf))
+    results["unit"] = a.unit  # of the controlled columns; the MSEs are in its square
     with open(os.path.join(a.eval, "results.json"), "w") as f:
         json.dump(results, f, indent=2)
-    write_markdown(a.eval, results, methods, names)
+    write_markdown(a.eval, results, methods, names, squared(a.unit))
     print(open(os.path.join(a.eval, "results.md")).read())
 
 
@@ -178,10 +181,15 @@ def fmt(e):
     return f"{e['mse']:.5f} ± {e['se']:.5f} (n={e['n']})" if e else "–"
 
 
-def write_markdown(out, results, methods, names):
+def squared(unit):
+    """How the report writes an MSE's unit: rad², or the config's unit squared."""
+    return f"{unit}²" if unit else "the controlled columns' units squared"
+
+
+def write_markdown(out, results, methods, names, mse_unit):
     R = results["methods"]
     lines = ["# bbip eval: results", "",
-             "MSE of the controlled DoFs (rad², predicted at every frame from the frames so far) "
+             f"MSE of the controlled DoFs ({mse_unit}, predicted at every frame from the frames so far) "
              "against the demonstrated response; mean ± standard error over demos.", ""]
     cols = [s for s in names if any(s in R[m] for m in methods)]
     lines.append("| method | " + " | ".join(cols) + " |")
@@ -216,7 +224,7 @@ def write_markdown(out, results, methods, names):
                          "95 % interval (relative to B-BIP's mean); paired t and Wilcoxon "
                          "p-values (Bonferroni); share of demos where B-BIP is lower:")
             lines.append("")
-            lines.append("| method | method − B-BIP (rad²) | 95 % interval | relative | "
+            lines.append(f"| method | method − B-BIP ({mse_unit}) | 95 % interval | relative | "
                          "paired t | Wilcoxon | B-BIP lower on |")
             lines.append("|---" * 7 + "|")
             for m, e in entry["paired_vs_B-BIP"].items():

@@ -2,7 +2,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cstdio>
 #include <set>
+#include <sstream>
 
 namespace bbip::host {
 namespace {
@@ -18,6 +20,19 @@ std::vector<std::string> string_list(const YAML::Node& node, const std::string& 
     out.push_back(item.as<std::string>());
   }
   return out;
+}
+
+const char* const kExpectedDataset =
+    "expected a section of this form:\n"
+    "  dataset:\n"
+    "    observed: [head_x, head_y, ...]    # the person's columns (the filter's input)\n"
+    "    controlled: [joint_a, joint_b, ...] # the robot's columns (its response)\n"
+    "    units: {observed: m, controlled: rad}  # optional, for the reports";
+
+std::string number_text(double v) {
+  std::ostringstream o;
+  o << v;
+  return o.str();
 }
 
 }  // namespace
@@ -36,12 +51,32 @@ Config load_config(const std::filesystem::path& path) {
   static const std::set<std::string> known = {"dataset", "robot", "basis", "filter", "training"};
   for (const auto& kv : root) {
     const auto key = kv.first.as<std::string>();
+    if (key == "observed" || key == "controlled" || key == "units") {
+      throw ConfigError(file + ": '" + key + "' belongs in the 'dataset' section; " +
+                        kExpectedDataset);
+    }
     if (!known.count(key)) throw ConfigError(file + ": unknown top-level key '" + key + "'");
   }
   Config cfg;
   cfg.path = path;
   const YAML::Node ds = root["dataset"];
-  if (!ds || !ds.IsMap()) throw ConfigError(file + ": missing 'dataset' section");
+  if (!ds || !ds.IsMap()) throw ConfigError(file + ": no 'dataset' section; " + kExpectedDataset);
+  for (const auto& kv : ds) {
+    const auto key = kv.first.as<std::string>();
+    if (key != "observed" && key != "controlled" && key != "units") {
+      throw ConfigError(file + ": unknown key 'dataset." + key + "'; " + kExpectedDataset);
+    }
+  }
+  if (const YAML::Node u = ds["units"]) {
+    if (!u.IsMap()) throw ConfigError(file + ": 'dataset.units' must be a mapping");
+    for (const auto& kv : u) {
+      const auto key = kv.first.as<std::string>();
+      if (key != "observed" && key != "controlled") {
+        throw ConfigError(file + ": unknown key 'dataset.units." + key + "'");
+      }
+      (key == "observed" ? cfg.units.observed : cfg.units.controlled) = kv.second.as<std::string>();
+    }
+  }
   cfg.columns.observed = string_list(ds["observed"], file, "dataset.observed");
   cfg.columns.controlled = string_list(ds["controlled"], file, "dataset.controlled");
   std::set<std::string> seen;
@@ -66,7 +101,10 @@ Config load_config(const std::filesystem::path& path) {
   };
   auto number = [&](const YAML::Node& n, const char* sec_name, const char* key, double& into,
                     double lo, double hi) {
-    if (!n || !n[key]) return;
+    if (!n || !n[key]) {
+      cfg.defaulted.push_back(std::string(sec_name) + "." + key + " " + number_text(into));
+      return;
+    }
     try {
       into = n[key].as<double>();
     } catch (const YAML::Exception&) {
@@ -116,6 +154,13 @@ Config load_config(const std::filesystem::path& path) {
       }
       cfg.robot.chains.emplace_back(ch["root"].as<std::string>(), ch["tip"].as<std::string>());
     }
+  }
+  if (!cfg.defaulted.empty()) {
+    std::string list;
+    for (const auto& d : cfg.defaulted)
+      list += (list.empty() ? "" : ", ") + d;
+    std::printf("config %s: not set, so the defaults: %s\n", path.filename().string().c_str(),
+                list.c_str());
   }
   return cfg;
 }

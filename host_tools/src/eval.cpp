@@ -469,7 +469,13 @@ int run_eval(const EvalOptions& opt) {
   ev.data = read_dataset(opt.data, ev.cfg.columns, opt.test_dir.empty());
   if (ev.data.classes.empty()) throw std::runtime_error(opt.data.string() + ": no class folders");
   // The test set is read before anything is trained, so a bad --test-dir fails at once.
-  if (!opt.test_dir.empty()) ev.test_data = read_dataset(opt.test_dir, ev.cfg.columns, true);
+  if (!opt.test_dir.empty()) {
+    ev.test_data = read_dataset(opt.test_dir, ev.cfg.columns, true);
+    // The test demos come from there: train on every demo given (after outliers), none held back.
+    ev.cfg.train.validation_fraction = 0.0;
+    std::printf("  testing on %s: every demo of %s trains (no validation split)\n",
+                opt.test_dir.string().c_str(), opt.data.string().c_str());
+  }
   train_models(ev, t0);
   select_demos(ev);
   ev.bbip_probs.resize(ev.tests.size());
@@ -486,9 +492,11 @@ int run_eval(const EvalOptions& opt) {
   write_traces(ev);
   write_lda(ev);
   std::printf("  predictions done in %.0f s; writing the report\n", seconds_since(t0));
-  const std::string cmd = "/usr/bin/python3 " + quote(script_path("eval_report.py")) + " --eval " +
-                          quote(opt.out) + (opt.figures ? "" : " --no-figures") +
-                          (ev.cfg.robot.urdf.empty() ? "" : " --urdf " + quote(ev.cfg.robot.urdf));
+  const std::string cmd =
+      "/usr/bin/python3 " + quote(script_path("eval_report.py")) + " --eval " + quote(opt.out) +
+      (opt.figures ? "" : " --no-figures") +
+      (ev.cfg.robot.urdf.empty() ? "" : " --urdf " + quote(ev.cfg.robot.urdf)) +
+      (ev.cfg.units.controlled.empty() ? "" : " --unit " + quote(ev.cfg.units.controlled));
   if (run_command(cmd) != 0) throw std::runtime_error("eval: the report script failed");
   std::printf("bbip eval: done in %.0f s; see %s\n", seconds_since(t0),
               (opt.out / "results.md").string().c_str());

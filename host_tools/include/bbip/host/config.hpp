@@ -22,29 +22,42 @@ struct RobotConfig {
   std::vector<std::pair<std::string, std::string>> chains;  // (root, tip)
 };
 
-// Trainer and filter settings (sections `basis`, `filter`, `training`; all optional).
+// Trainer and filter settings (sections `basis`, `filter`, `training`; all optional). These are
+// the defaults a config gets for a key it leaves out, and the values of the default config
+// (host_tools/config/hug_default.yaml; Config.CodeDefaultsAreTheDefaultConfig).
 struct TrainSettings {
-  int basis_count = 9;                   // Gaussian basis functions per DoF
-  double basis_width = 0.012;            // variance s of exp(-(x - c)^2 / (2 s)), phase units
-  double ridge = 1e-6;                   // added to Phi^T Phi in the per-demo least squares
-  double phase_prior_variance = 1e-4;    // phase at the start of an interaction ~ N(0, this)
-  double process_noise = 1e-7;           // q of Q = q [[1/4, 1/2], [1/2, 1]] (dt = one tick)
-  double measurement_noise_scale = 1.0;  // R = scale * mean squared basis-fit residual
-  int ensemble_capacity = 0;             // max members per class; 0 = one per training demo
+  int basis_count = 9;                     // Gaussian basis functions per DoF
+  double basis_width = 0.012;              // variance s of exp(-(x - c)^2 / (2 s)), phase units
+  double ridge = 1e-6;                     // added to Phi^T Phi in the per-demo least squares
+  double phase_prior_variance = 1e-4;      // phase at the start of an interaction ~ N(0, this)
+  double process_noise = 1e-7;             // q of Q = q [[1/4, 1/2], [1/2, 1]] (dt = one tick)
+  double measurement_noise_scale = 300.0;  // R = scale * mean squared basis-fit residual
+  int ensemble_capacity = 0;               // max members per class; 0 = one per training demo
   std::uint64_t split_seed = 1;
   double validation_fraction = 0.2;
   double outlier_sigma = 4.0;  // paper: 4 standard deviations; 0 disables
 };
 
+// The units of the columns (`dataset.units`, optional): reports give errors in them.
+struct Units {
+  std::string observed;    // e.g. "m"; empty: not given
+  std::string controlled;  // e.g. "rad"; empty: not given
+};
+
 struct Config {
   std::filesystem::path path;
   ColumnSpec columns;
+  Units units;
   RobotConfig robot;
   TrainSettings train;
+  // The optional keys the file left out, each as "section.key value" (the default it gets).
+  std::vector<std::string> defaulted;
 };
 
 // Throws ConfigError ("<file>: <what>") on unreadable YAML, unknown top-level keys, missing or
-// empty column lists, duplicate names, a column named `t`, or a malformed robot section.
+// empty column lists, duplicate names, a column named `t`, or a malformed robot section. A
+// missing `dataset` section (or its keys at the top level) gets an error that shows the expected
+// form. Prints one line naming the optional keys left out and the defaults they get.
 Config load_config(const std::filesystem::path& path);
 
 std::filesystem::path default_config_path();  // host_tools/config/hug_default.yaml

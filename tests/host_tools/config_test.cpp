@@ -1,0 +1,91 @@
+// One set of defaults: the code's and the default config's are the same, a key left out gets the
+// documented default and is named, and a config without its dataset section says what it needs.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <fstream>
+#include <string>
+
+#include "../tools/scratch_dir.hpp"
+#include "bbip/host/config.hpp"
+
+namespace {
+
+using bbip::host::Config;
+using bbip::host::ConfigError;
+using bbip::host::load_config;
+using bbip::host::TrainSettings;
+
+void expect_same(const TrainSettings& a, const TrainSettings& b) {
+  EXPECT_EQ(a.basis_count, b.basis_count);
+  EXPECT_EQ(a.basis_width, b.basis_width);
+  EXPECT_EQ(a.ridge, b.ridge);
+  EXPECT_EQ(a.phase_prior_variance, b.phase_prior_variance);
+  EXPECT_EQ(a.process_noise, b.process_noise);
+  EXPECT_EQ(a.measurement_noise_scale, b.measurement_noise_scale);
+  EXPECT_EQ(a.ensemble_capacity, b.ensemble_capacity);
+  EXPECT_EQ(a.split_seed, b.split_seed);
+  EXPECT_EQ(a.validation_fraction, b.validation_fraction);
+  EXPECT_EQ(a.outlier_sigma, b.outlier_sigma);
+}
+
+std::filesystem::path write(const bbip::test::ScratchDir& dir, const std::string& text) {
+  const auto p = dir.path() / "c.yaml";
+  std::ofstream(p) << text;
+  return p;
+}
+
+TEST(Config, CodeDefaultsAreTheDefaultConfig) {
+  const Config cfg = load_config(bbip::host::default_config_path());
+  expect_same(cfg.train, TrainSettings{});
+  EXPECT_TRUE(cfg.defaulted.empty());  // the default config sets every key
+  EXPECT_EQ(cfg.units.observed, "m");
+  EXPECT_EQ(cfg.units.controlled, "rad");
+}
+
+// A config of columns only trains like the default config and names each key it left out.
+TEST(Config, KeysLeftOutGetTheDefaultsAndAreNamed) {
+  const bbip::test::ScratchDir dir("config_defaults");
+  const Config cfg = load_config(write(dir, "dataset: {observed: [a], controlled: [b]}\n"));
+  expect_same(cfg.train, load_config(bbip::host::default_config_path()).train);
+  ASSERT_EQ(cfg.defaulted.size(), 10u);
+  EXPECT_NE(
+      std::find(cfg.defaulted.begin(), cfg.defaulted.end(), "filter.measurement_noise_scale 300"),
+      cfg.defaulted.end());
+  EXPECT_TRUE(cfg.units.controlled.empty());
+  const Config some = load_config(write(dir,
+                                        "dataset: {observed: [a], controlled: [b]}\n"
+                                        "filter: {measurement_noise_scale: 30}\n"));
+  EXPECT_EQ(some.train.measurement_noise_scale, 30.0);
+  EXPECT_EQ(some.defaulted.size(), 9u);
+}
+
+TEST(Config, NoDatasetSectionShowsTheExpectedForm) {
+  const bbip::test::ScratchDir dir("config_dataset");
+  for (const char* yaml : {"observed: [a]\ncontrolled: [b]\n", "basis: {count: 5}\n",
+                           "dataset: {observed: [a], controlled: [b], unit: m}\n"}) {
+    try {
+      load_config(write(dir, yaml));
+      ADD_FAILURE() << "accepted: " << yaml;
+    } catch (const ConfigError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("expected a section of this form:\n  dataset:\n    observed: ["),
+                std::string::npos)
+          << what;
+    }
+  }
+}
+
+TEST(Config, UnitsAreRead) {
+  const bbip::test::ScratchDir dir("config_units");
+  const Config cfg = load_config(
+      write(dir, "dataset: {observed: [a], controlled: [b], units: {controlled: m}}\n"));
+  EXPECT_EQ(cfg.units.controlled, "m");
+  EXPECT_TRUE(cfg.units.observed.empty());
+  EXPECT_THROW(load_config(write(dir,
+                                 "dataset: {observed: [a], controlled: [b], "
+                                 "units: {speed: m/s}}\n")),
+               ConfigError);
+}
+
+}  // namespace
