@@ -251,6 +251,13 @@ add_test(NAME data.eval_test_dir_trains_on_every_demo
           $<TARGET_FILE:make_toy_dataset> ${_eval}/test_dir)
 set_tests_properties(data.eval_test_dir_trains_on_every_demo PROPERTIES LABELS "data;eval"
   TIMEOUT 600)
+# Time, not frames: any frame rate, jitter and gaps replay at the model's tick rate; the same hugs
+# at 30, 40, 60 and 120 Hz give the same errors.
+bbip_add_gtest(rate_test LABELS data SOURCES host_tools/rate_test.cpp LIBS bbip_replay)
+add_test(NAME data.same_hugs_at_any_rate
+  COMMAND ${BBIP_CLI}/rates.sh $<TARGET_FILE:bbip> ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_rates.py
+          ${_eval}/rates)
+set_tests_properties(data.same_hugs_at_any_rate PROPERTIES LABELS data TIMEOUT 900)
 set_tests_properties(eval.reduced_hug PROPERTIES FIXTURES_SETUP reduced_hug)
 # Bad input to the evaluator: a --test-dir with a non-finite value fails with the located message
 # (exit code 1) before anything is trained; an unknown method is named.

@@ -1,5 +1,5 @@
 # bbip train split: validation demos are never trained on (bbip eval reuses this).
-model_id: a05b2bc9
+model_id: b714572e
 dataset: out/hug_default
 config: hug_default.yaml
 split_seed: 1

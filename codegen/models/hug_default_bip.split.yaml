@@ -1,5 +1,5 @@
 # bbip train split: validation demos are never trained on (bbip eval reuses this).
-model_id: fd356a81
+model_id: 83afd54a
 dataset: out/hug_default
 config: hug_default.yaml
 split_seed: 1

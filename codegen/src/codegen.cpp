@@ -87,6 +87,12 @@ Generated generate(const std::vector<std::uint8_t>& bytes, const std::string& na
   h << "  static constexpr int kBasis = " << d.basis << ";\n";
   h << "  static constexpr int kLdaRank = " << d.lda_rank << ";\n";
   h << "  static constexpr int kMembers = " << d.members << ";\n";
+  {
+    char rate[32];
+    std::snprintf(rate, sizeof rate, "%.9g", static_cast<double>(v.tick_rate_hz));
+    h << "  static constexpr double kTickRateHz = " << rate
+      << ";  // the board ticks at this (the blob's TICK)\n";
+  }
   h << "  static constexpr int kDofs = kObserved + kControlled;\n";
   // The state layout is bbip::blob::state's (model_blob/include/bbip/blob/format.hpp): its
   // indices, named here for this model, and checked against it below.

@@ -31,6 +31,7 @@ filter:
   # validation split, for B-BIP and BIP alike (scan over 30, 100, 300, 1000; docs/tuning.md),
   # never on the switching test demos.
   measurement_noise_scale: 300.0
+  tick_rate_hz: 120.0          # the firmware's tick; the demos may be recorded at any rate
 
 training:
   ensemble_capacity: 0         # members per class; 0 = one per training demo

@@ -6,6 +6,8 @@
 #include <set>
 #include <sstream>
 
+#include "bbip/blob/format.hpp"
+
 namespace bbip::host {
 namespace {
 
@@ -125,11 +127,13 @@ Config load_config(const std::filesystem::path& path) {
     throw ConfigError(file + ": 'basis.count' must be an integer");
   number(basis, "basis", "width", ts.basis_width, 1e-6, 10.0);
   number(basis, "basis", "ridge", ts.ridge, 0.0, 1e3);
-  const YAML::Node filter =
-      section("filter", {"phase_prior_variance", "process_noise", "measurement_noise_scale"});
+  const YAML::Node filter = section("filter", {"phase_prior_variance", "process_noise",
+                                               "measurement_noise_scale", "tick_rate_hz"});
   number(filter, "filter", "phase_prior_variance", ts.phase_prior_variance, 0.0, 1.0);
   number(filter, "filter", "process_noise", ts.process_noise, 0.0, 1.0);
   number(filter, "filter", "measurement_noise_scale", ts.measurement_noise_scale, 1e-6, 1e6);
+  number(filter, "filter", "tick_rate_hz", ts.tick_rate_hz, 1.0,
+         static_cast<double>(blob::kMaxTickRateHz));
   const YAML::Node training = section(
       "training", {"ensemble_capacity", "split_seed", "validation_fraction", "outlier_sigma"});
   tmp = ts.ensemble_capacity;

@@ -4,7 +4,7 @@
 //   train   learn a B-BIP model (or plain BIP with --single-class) and write the blob
 //   inspect print a blob's header, dimensions and sections, and verify it
 //   codegen generate model_dims.hpp and model_data.cpp from a blob
-//   replay  run the firmware filter over recorded demos with a simulated 120 Hz clock
+//   replay  run the firmware's controller over recorded demos at the model's tick rate
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -191,7 +191,8 @@ int run_inspect(const std::string& path) {
   std::printf("\n  controlled:");
   for (std::uint32_t i = view.dims.observed; i < view.dims.dofs(); ++i)
     std::printf(" %s", view.dof_names.at(i));
-  std::printf("\n");
+  std::printf("\n  tick rate: %g Hz (the phase velocities are per tick)\n",
+              static_cast<double>(view.tick_rate_hz));
   for (std::uint32_t i = 0; i < view.metadata.count(); ++i)
     std::printf("  %s\n", view.metadata.at(i));
   std::printf("  verification: ok, model id %08x\n", view.model_id);
@@ -289,6 +290,11 @@ CLI::App* add_synth(CLI::App& app, SynthArgs& a) {
   s->add_option("--switching-demos", synth.switching_demos, "switching demos per transition")
       ->capture_default_str()
       ->check(CLI::Range(0, 999));
+  s->add_option("--rate", synth.rate_hz,
+                "frame rate of the demos, Hz (the same hugs at any rate; the model ticks at its "
+                "own rate, filter.tick_rate_hz)")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 1000.0));
   s->add_option("--outlier-fraction", synth.outlier_fraction,
                 "fraction of non-switching demos with an injected marker glitch")
       ->capture_default_str()
@@ -332,8 +338,8 @@ CLI::App* add_codegen(CLI::App& app, CodegenArgs& a) {
 }
 
 CLI::App* add_replay(CLI::App& app, ReplayArgs& rp) {
-  auto* r =
-      app.add_subcommand("replay", "run the firmware's controller over recorded demos (120 Hz)");
+  auto* r = app.add_subcommand(
+      "replay", "run the firmware's controller over recorded demos (at the model's tick rate)");
   r->add_option("--model", rp.model, "model blob")->required();
   r->add_option("--demo", rp.demo, "a demo CSV, or a directory of them")->required();
   r->add_option("--out", rp.out, "predictions CSV (a directory when --demo is one)")->required();

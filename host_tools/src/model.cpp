@@ -101,6 +101,7 @@ std::vector<std::uint8_t> TrainedModel::to_blob() const {
   if (evidence_noise.size() > 0) {
     w.add_f32(t::kEvidenceNoise, 0, d.observed, d.observed, to_f32(evidence_noise), false);
   }
+  w.add_f32(t::kTickRate, 0, 1, 1, {static_cast<float>(tick_rate_hz)}, false);
   return w.finish(d);
 }
 
@@ -127,6 +128,7 @@ TrainedModel TrainedModel::from_view(const blob::ModelView& v) {
   m.lda.intercept = from_view_f32(v.lda_intercept).row(0).transpose();
   m.metadata = strings(v.metadata);
   if (!v.evidence_noise.empty()) m.evidence_noise = from_view_f32(v.evidence_noise);
+  m.tick_rate_hz = static_cast<double>(v.tick_rate_hz);
   return m;
 }
 

@@ -51,7 +51,12 @@ class ControllerReplay final : public ReplayEngine {
   std::vector<std::string> controlled_names() const override { return controlled_; }
   std::vector<std::string> class_names() const override { return classes_; }
 
-  ReplayResult run(const CsvTable& demo, double rate_hz) override {
+  double tick_rate_hz() const override {
+    return static_cast<double>(controller_->filter().model().tick_rate_hz);
+  }
+
+  ReplayResult run(const CsvTable& demo) override {
+    const double rate_hz = tick_rate_hz();
     const Demo d = select_columns(demo, {observed_, {}}, "");
     std::vector<int> truth_cols;
     bool has_truth = true;

@@ -337,7 +337,7 @@ struct HugSimulator::Impl {
     Q7 prev_l = Q7::Zero(), prev_r = Q7::Zero();
     fw::ChainFrames<double, 7> fl, fr;
 
-    void add(const HugSimulator& sim, int i, const Q7& ql, const Q7& qr) {
+    void add(const HugSimulator& sim, int i, const Q7& ql, const Q7& qr, double rate_hz) {
       fw::forward_kinematics(sim.left_, ql, fl);
       fw::forward_kinematics(sim.right_, qr, fr);
       for (const auto& cl : sim.left_caps_) {
@@ -353,9 +353,9 @@ struct HugSimulator::Impl {
         for (int j = 0; j < 7; ++j) {
           const auto uj = static_cast<std::size_t>(j);
           max_ratio = std::max(
-              max_ratio, std::abs(ql(j) - prev_l(j)) * sim.rate_hz_ / sim.left_.limit[uj].velocity);
-          max_ratio = std::max(max_ratio, std::abs(qr(j) - prev_r(j)) * sim.rate_hz_ /
-                                              sim.right_.limit[uj].velocity);
+              max_ratio, std::abs(ql(j) - prev_l(j)) * rate_hz / sim.left_.limit[uj].velocity);
+          max_ratio = std::max(
+              max_ratio, std::abs(qr(j) - prev_r(j)) * rate_hz / sim.right_.limit[uj].velocity);
         }
       }
       prev_l = ql;
@@ -416,6 +416,19 @@ GeneratedDemo HugSimulator::generate(std::uint64_t seed, const std::string& stre
     const Impl::DemoPerson who(*this, person, r);
     const bool glitch = allow_glitch && r.uniform() < outlier_fraction;
 
+    // The commanded motion's arm-arm clearance and joint speeds, checked on a fixed 120 Hz grid
+    // whatever the output rate, so that every rate accepts the same draws: the same hugs.
+    // Arms closer than 2 cm, or a joint faster than its URDF velocity limit: draw it again.
+    constexpr double kCheckHz = 120.0;
+    Impl::Limits limits;
+    const int checks = static_cast<int>(std::lround(duration * kCheckHz)) + 1;
+    for (int i = 0; i < checks; ++i) {
+      Q7 ql, qr;
+      plan.q(static_cast<double>(i) / kCheckHz, ql, qr);
+      limits.add(*this, i, ql, qr, kCheckHz);
+    }
+    if (limits.min_clear < 0.02 || limits.max_ratio > 1.0) continue;
+
     const int frames = static_cast<int>(std::lround(duration * rate_hz_)) + 1;
     GeneratedDemo out;
     out.table.resize(frames, 1 + 9 + 14);
@@ -426,7 +439,6 @@ GeneratedDemo HugSimulator::generate(std::uint64_t seed, const std::string& stre
     Eigen::MatrixXd twin;
     if (plan.switching) twin.resize(frames, 1 + 9 + 14);
     double twin_committed[2][kPlacements] = {}, twin_committed_rate[2][kPlacements] = {};
-    Impl::Limits limits;
     // The placement a hand is committed to, and its rate: it follows the perceived placement
     // through a critically damped second-order response, so a change of mind moves the hand
     // like a reach (about 0.6 s, peak speed ~1 m/s for 35 cm), not in one frame.
@@ -435,7 +447,6 @@ GeneratedDemo HugSimulator::generate(std::uint64_t seed, const std::string& stre
       const double t = static_cast<double>(i) / rate_hz_;
       Q7 ql, qr;
       plan.q(t, ql, qr);
-      limits.add(*this, i, ql, qr);
       // The motion-capture noise (1 mm) is drawn once per frame, so the unswitched twin below
       // sees the same noise.
       double noise[9];
@@ -452,8 +463,6 @@ GeneratedDemo HugSimulator::generate(std::uint64_t seed, const std::string& stre
       }
       Impl::put_row(out.table, i, t, obs, ql, qr);
     }
-    // Arms closer than 2 cm, or a joint faster than its URDF velocity limit: draw it again.
-    if (limits.min_clear < 0.02 || limits.max_ratio > 1.0) continue;
     out.unswitched = std::move(twin);
     out.truth.label = label;
     out.truth.duration_s = duration;

@@ -327,6 +327,14 @@ Members fit_members(const Dataset& data, const TrainSettings& ts, const TrainOpt
   return out;
 }
 
+// The firmware ticks from a demo's first frame to its last, at `rate` Hz: the nearest whole
+// number of ticks, as the replay counts them (timestamps written to 6 decimals fall short of whole
+// periods by up to 4e-5 ticks). A demo recorded at the tick rate spans frames - 1.
+double ticks_spanned(const Demo& d, double rate) {
+  const double seconds = d.t(d.t.size() - 1) - d.t(0);
+  return static_cast<double>(std::max(1L, std::lround(seconds * rate)));
+}
+
 // Class priors from the demo counts, phase priors, and per class the ensemble: one member per
 // training demo (a deterministic subsample over capacity), phase ~ N(0, prior variance), its own
 // demo's phase velocity and weights.
@@ -348,7 +356,7 @@ void build_ensembles(const TrainSettings& ts, const Members& mem, TrainedModel& 
     m.class_priors(c) = static_cast<double>(list.size()) / total_demos;
     Eigen::VectorXd vel(static_cast<Eigen::Index>(list.size()));
     for (std::size_t i = 0; i < list.size(); ++i) {
-      vel(static_cast<Eigen::Index>(i)) = 1.0 / static_cast<double>(list[i]->frames() - 1);
+      vel(static_cast<Eigen::Index>(i)) = 1.0 / ticks_spanned(*list[i], ts.tick_rate_hz);
     }
     const double vmean = vel.mean();
     const double vvar = list.size() > 1 ? (vel.array() - vmean).square().sum() /
@@ -429,6 +437,7 @@ TrainedModel train(const Dataset& data, const Config& config, const TrainOptions
   m.basis = B;
   m.basis_centres = default_basis_centres(B);
   m.basis_width = ts.basis_width;
+  m.tick_rate_hz = ts.tick_rate_hz;
   m.class_names = options.single_class ? std::vector<std::string>{"all"} : data.classes;
   const Members mem = fit_members(data, ts, options, train_by_class, m, D);
   rep.fit_rms = mem.residual_ms.cwiseSqrt();

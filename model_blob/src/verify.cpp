@@ -63,6 +63,7 @@ constexpr Known kKnown[] = {
     {tag::kLdaIntercept, ElementType::kFloat32, false, true},
     {tag::kMetadata, ElementType::kStrings, false, false},
     {tag::kEvidenceNoise, ElementType::kFloat32, false, false},
+    {tag::kTickRate, ElementType::kFloat32, false, false},
 };
 
 // Index in kKnown of a known tag (callers pass only tags from the table).
@@ -381,6 +382,9 @@ Status check_shapes(const std::uint8_t* data, const Dims& d, const Located& l, M
   if (l.has(tag::kEvidenceNoise) && !l.shape(tag::kEvidenceNoise, Do, Do)) {
     return fail(Status::kInconsistentDims, diag, tag::kEvidenceNoise);
   }
+  if (l.has(tag::kTickRate) && !l.shape(tag::kTickRate, 1, 1)) {
+    return fail(Status::kInconsistentDims, diag, tag::kTickRate);
+  }
   const Entry& ne = l.entry(tag::kNames);
   if (ne.rows != nclasses + d.dofs() || !valid_strings(data + ne.offset, ne.size, ne.rows)) {
     return fail(Status::kInvalidValue, diag, tag::kNames);
@@ -446,6 +450,7 @@ Status check_finite_and_view(const Table& t, const Located& l, ModelView* v, Dia
   v->lda_coef = view(tag::kLdaCoef);
   v->lda_intercept = view(tag::kLdaIntercept);
   if (l.has(tag::kEvidenceNoise)) v->evidence_noise = view(tag::kEvidenceNoise);
+  if (l.has(tag::kTickRate)) v->tick_rate_hz = view(tag::kTickRate)[0];
   for (std::uint32_t c = 0; c < v->dims.classes; ++c) {
     const Entry& e = l.ensemble[c];
     v->ensemble[c] = ArrayView<float>(t.data + e.offset, e.rows, e.cols);
@@ -459,6 +464,9 @@ Status check_values(const ModelView& v, float* workspace, std::size_t workspace_
                     Diagnostic* diag) {
   const Dims& d = v.dims;
   if (!(v.basis[d.basis] > 0.0f)) return fail(Status::kInvalidValue, diag, tag::kBasis);
+  if (!(v.tick_rate_hz > 0.0f && v.tick_rate_hz <= kMaxTickRateHz)) {
+    return fail(Status::kInvalidValue, diag, tag::kTickRate);
+  }
   for (std::uint32_t c = 0; c < d.classes; ++c) {
     if (v.priors(c, prior::kPhaseVariance) < 0.0f || v.priors(c, prior::kVelocityVariance) < 0.0f) {
       return fail(Status::kInvalidValue, diag, tag::kPriors, c);

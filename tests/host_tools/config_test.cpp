@@ -22,6 +22,7 @@ void expect_same(const TrainSettings& a, const TrainSettings& b) {
   EXPECT_EQ(a.ridge, b.ridge);
   EXPECT_EQ(a.phase_prior_variance, b.phase_prior_variance);
   EXPECT_EQ(a.process_noise, b.process_noise);
+  EXPECT_EQ(a.tick_rate_hz, b.tick_rate_hz);
   EXPECT_EQ(a.measurement_noise_scale, b.measurement_noise_scale);
   EXPECT_EQ(a.ensemble_capacity, b.ensemble_capacity);
   EXPECT_EQ(a.split_seed, b.split_seed);
@@ -48,7 +49,7 @@ TEST(Config, KeysLeftOutGetTheDefaultsAndAreNamed) {
   const bbip::test::ScratchDir dir("config_defaults");
   const Config cfg = load_config(write(dir, "dataset: {observed: [a], controlled: [b]}\n"));
   expect_same(cfg.train, load_config(bbip::host::default_config_path()).train);
-  ASSERT_EQ(cfg.defaulted.size(), 10u);
+  ASSERT_EQ(cfg.defaulted.size(), 11u);
   EXPECT_NE(
       std::find(cfg.defaulted.begin(), cfg.defaulted.end(), "filter.measurement_noise_scale 300"),
       cfg.defaulted.end());
@@ -57,7 +58,7 @@ TEST(Config, KeysLeftOutGetTheDefaultsAndAreNamed) {
                                         "dataset: {observed: [a], controlled: [b]}\n"
                                         "filter: {measurement_noise_scale: 30}\n"));
   EXPECT_EQ(some.train.measurement_noise_scale, 30.0);
-  EXPECT_EQ(some.defaulted.size(), 9u);
+  EXPECT_EQ(some.defaulted.size(), 10u);
 }
 
 TEST(Config, NoDatasetSectionShowsTheExpectedForm) {

@@ -132,7 +132,9 @@ TEST(Blob, RoundTrip) {
   EXPECT_NEAR(back.basis_width, 0.012, 1e-9);
   EXPECT_LT((back.lda.projection - m.lda.projection).cwiseAbs().maxCoeff(), 1e-7);
   EXPECT_LT((back.measurement_noise - m.measurement_noise).cwiseAbs().maxCoeff(), 1e-12);
-  EXPECT_EQ(v.minor, 1);
+  EXPECT_EQ(v.minor, 2);
+  EXPECT_EQ(v.tick_rate_hz, 120.0f);
+  EXPECT_EQ(back.tick_rate_hz, 120.0);
   ASSERT_FALSE(v.evidence_noise.empty());
   EXPECT_LT((back.evidence_noise - m.evidence_noise).cwiseAbs().maxCoeff(), 1e-14);
   // Byte-identical when written again.
@@ -144,7 +146,9 @@ TEST(Blob, RoundTrip) {
   }
 }
 
-TEST(Blob, OverheadAtPaperScaleUnderOneKiB) {
+// The format's own bytes stay about 1 KiB: 1,004 in format 1.1, 1,048 in 1.2 (TICK: a table entry
+// and a 16-byte aligned payload).
+TEST(Blob, OverheadAtPaperScaleAboutOneKiB) {
   // 3 classes, 439 members, 9 observed + 14 controlled DoFs, 9 basis functions, default names.
   const auto cfg = bbip::host::load_config(bbip::host::default_config_path());
   TrainedModel m = small_model(3, 9, 14, 9);
@@ -162,11 +166,11 @@ TEST(Blob, OverheadAtPaperScaleUnderOneKiB) {
   std::size_t floats = 0;
   for (const auto& e : m.ensembles)
     floats += static_cast<std::size_t>(e.size());
-  floats += static_cast<std::size_t>(m.basis + 1 + 3 * 5 + 81 + 4 + 9 + 9 * 2 + 3 * 2 + 3 + 81);
+  floats += static_cast<std::size_t>(m.basis + 1 + 3 * 5 + 81 + 4 + 9 + 9 * 2 + 3 * 2 + 3 + 81 + 1);
   const std::size_t overhead = bytes.size() - 4 * floats;
   std::printf("paper-scale blob: %zu bytes, %zu float bytes, overhead %zu bytes\n", bytes.size(),
               4 * floats, overhead);
-  EXPECT_LE(overhead, 1024u);
+  EXPECT_LE(overhead, 1100u);
 }
 
 TEST(Blob, ShortBuffer) {

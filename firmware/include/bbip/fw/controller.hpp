@@ -18,9 +18,6 @@
 
 namespace bbip::fw {
 
-// The rate the controller ticks at (the model's phase velocity is per tick).
-inline constexpr double kTickRateHz = 120.0;
-
 struct ControllerConfig {
   FilterConfig filter{};
   InputCheckConfig input{};

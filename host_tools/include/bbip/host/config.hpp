@@ -31,6 +31,7 @@ struct TrainSettings {
   double ridge = 1e-6;                     // added to Phi^T Phi in the per-demo least squares
   double phase_prior_variance = 1e-4;      // phase at the start of an interaction ~ N(0, this)
   double process_noise = 1e-7;             // q of Q = q [[1/4, 1/2], [1/2, 1]] (dt = one tick)
+  double tick_rate_hz = 120.0;             // the firmware's tick: phase velocities are per tick
   double measurement_noise_scale = 300.0;  // R = scale * mean squared basis-fit residual
   int ensemble_capacity = 0;               // max members per class; 0 = one per training demo
   std::uint64_t split_seed = 1;

@@ -35,6 +35,7 @@ struct TrainedModel {
   Eigen::MatrixXd evidence_noise;          // Do x Do: one frame's noise in the class evidence
                                            // (empty: not written, as in format 1.0)
   Eigen::Matrix2d process_noise;
+  double tick_rate_hz = 120.0;  // the phase velocities are per tick of this rate (TICK)
   LdaModel lda;
   std::vector<std::string> metadata;  // "key=value"
 

@@ -39,9 +39,12 @@ class ReplayEngine {
   virtual std::vector<std::string> observed_names() const = 0;
   virtual std::vector<std::string> controlled_names() const = 0;
   virtual std::vector<std::string> class_names() const = 0;
-  // Replays one recorded demo from the prior. Ticks run every 1/rate_hz from the first frame's
-  // time; a tick with no frame within half a period is a predict-only tick.
-  virtual ReplayResult run(const CsvTable& demo, double rate_hz = fw::kTickRateHz) = 0;
+  // The rate the controller ticks at: the model's (the blob's TICK).
+  virtual double tick_rate_hz() const = 0;
+  // Replays one recorded demo from the prior. Ticks run at the model's rate from the first
+  // frame's time; each tick takes the frame nearest it within half a period (a tick with none is
+  // predict-only), so demos recorded at any rate, with jittered or missing timestamps, replay.
+  virtual ReplayResult run(const CsvTable& demo) = 0;
 };
 
 // Loads `blob` into the firmware controller. Throws with the verifier's status if it does not

@@ -16,7 +16,7 @@ static_assert(std::endian::native == std::endian::little,
 
 inline constexpr std::uint8_t kMagic[8] = {'B', 'B', 'I', 'P', 'M', 'D', 'L', 0};
 inline constexpr std::uint16_t kVersionMajor = 1;  // incompatible layout changes
-inline constexpr std::uint16_t kVersionMinor = 1;  // compatible additions (new optional sections)
+inline constexpr std::uint16_t kVersionMinor = 2;  // compatible additions (new optional sections)
 inline constexpr std::uint32_t kHeaderSize = 64;
 inline constexpr std::uint32_t kSectionEntrySize = 32;
 inline constexpr std::uint32_t kAlignment = 16;  // every section's offset
@@ -56,10 +56,16 @@ inline constexpr std::uint32_t kLdaIntercept = fourcc('L', 'D', 'A', '0');      
 inline constexpr std::uint32_t kMetadata = fourcc('M', 'E', 'T', 'A');  // strings (optional)
 // Since 1.1 (optional): per-frame noise of the class evidence, f32 Do x Do.
 inline constexpr std::uint32_t kEvidenceNoise = fourcc('E', 'N', 'O', 'I');
-// Reserved for the safety gate (minor version 1.2+): robot chains and capsules.
+// Since 1.2 (optional): the tick rate in Hz the phase velocities are per tick of, f32 1 x 1.
+inline constexpr std::uint32_t kTickRate = fourcc('T', 'I', 'C', 'K');
+// Reserved for the safety gate (a later minor version): robot chains and capsules.
 inline constexpr std::uint32_t kRobotChains = fourcc('R', 'O', 'B', 'O');
 inline constexpr std::uint32_t kCapsules = fourcc('C', 'A', 'P', 'S');
 }  // namespace tag
+
+// The tick rate of a blob without TICK (formats 1.0 and 1.1 were trained for 120 Hz).
+inline constexpr float kDefaultTickRateHz = 120.0f;
+inline constexpr float kMaxTickRateHz = 10000.0f;
 
 // Byte offsets of the header fields.
 namespace hdr {

@@ -145,6 +145,8 @@ struct ModelView {
   // Since format 1.1, optional (empty() when absent): Do x Do noise of one frame in the class
   // evidence (the basis-fit residual; R is that inflated for the update).
   ArrayView<float> evidence_noise;
+  // Since format 1.2 (TICK): the rate the model ticks at, Hz; kDefaultTickRateHz when absent.
+  float tick_rate_hz = kDefaultTickRateHz;
 };
 
 // Workspace the verifier needs (floats) for a model with `observed` observed DoFs.
