@@ -121,6 +121,14 @@ int run_train(const std::string& data_dir, const std::string& config_path, const
   }
   std::printf("  total: train %zu, validation %zu, dropped %zu (%.1f sigma rule)\n", ntrain, nval,
               dropped, cfg.train.outlier_sigma);
+  for (const auto& [cls, s] : rep.split) {
+    for (std::size_t i = 0; i < s.dropped.size() && i < s.dropped_why.size(); ++i) {
+      const auto& w = s.dropped_why[i];
+      std::printf("  dropped %s: %s %.1f sd from its class at time %.2f (threshold %.2f)\n",
+                  s.dropped[i].c_str(), rep.dof_names[static_cast<std::size_t>(w.dof)].c_str(),
+                  w.sd, w.phase, w.threshold);
+    }
+  }
   std::printf("  basis fit RMS residual per DoF:");
   for (Eigen::Index d = 0; d < rep.fit_rms.size(); ++d) {
     std::printf("%s %s %.2g", d % 6 == 0 ? "\n   " : "",

@@ -220,7 +220,8 @@ double outlier_threshold(double sigma, std::size_t n) {
   return 0.5 * (lo + hi) * std::sqrt(1.0 + 1.0 / k);
 }
 
-std::vector<std::size_t> find_outliers(const std::vector<const Demo*>& demos, double sigma) {
+std::vector<std::size_t> find_outliers(const std::vector<const Demo*>& demos, double sigma,
+                                       std::vector<OutlierReason>* why) {
   std::vector<std::size_t> out;
   const std::size_t n = demos.size();
   if (sigma <= 0.0 || n < 3) return out;
@@ -244,7 +245,15 @@ std::vector<std::size_t> find_outliers(const std::vector<const Demo*>& demos, do
         (k / (k - 1.0));
     const Eigen::MatrixXd z =
         (r[i] - mean).cwiseAbs().cwiseQuotient(var.cwiseSqrt().cwiseMax(1e-9));
-    if (z.maxCoeff() > threshold) out.push_back(i);
+    Eigen::Index point = 0, dof = 0;
+    const double worst = z.maxCoeff(&point, &dof);
+    if (worst > threshold) {
+      out.push_back(i);
+      if (why != nullptr) {
+        why->push_back(
+            {static_cast<int>(dof), static_cast<double>(point) / (kPoints - 1), worst, threshold});
+      }
+    }
   }
   return out;
 }
@@ -259,9 +268,9 @@ std::map<std::string, std::vector<const Demo*>> split_classes(const Dataset& dat
   std::map<std::string, std::vector<const Demo*>> train_by_class;
   for (const auto& cls : data.classes) {
     const auto demos = data.demos_of(cls);
-    const auto outliers = find_outliers(demos, ts.outlier_sigma);
-    const std::set<std::size_t> bad(outliers.begin(), outliers.end());
     ClassSplit split;
+    const auto outliers = find_outliers(demos, ts.outlier_sigma, &split.dropped_why);
+    const std::set<std::size_t> bad(outliers.begin(), outliers.end());
     std::vector<const Demo*> kept;
     for (std::size_t i = 0; i < demos.size(); ++i) {
       if (bad.count(i)) {

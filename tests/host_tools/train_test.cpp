@@ -145,6 +145,16 @@ TEST(Train, LeaveOneOutOutliersFindAGlitchInASmallClass) {
   ds.demos[5].observed.block(30, 1, 6, 1).array() += 0.4;  // a glitching marker
   demos = ds.demos_of("k0");
   EXPECT_EQ(find_outliers(demos, 4.0), std::vector<std::size_t>{5});
+  // And it says why: the glitched column, where the glitch is, and how far.
+  std::vector<OutlierReason> why;
+  find_outliers(demos, 4.0, &why);
+  ASSERT_EQ(why.size(), 1u);
+  EXPECT_EQ(why[0].dof, 1);
+  const double frames = static_cast<double>(demos[5]->frames() - 1);
+  EXPECT_GE(why[0].phase, 30.0 / frames - 0.02);
+  EXPECT_LE(why[0].phase, 36.0 / frames + 0.02);
+  EXPECT_GT(why[0].sd, why[0].threshold);
+  EXPECT_EQ(why[0].threshold, outlier_threshold(4.0, 8));
   EXPECT_TRUE(find_outliers(demos, 0.0).empty());  // disabled
 }
 

@@ -38,11 +38,21 @@ LdaModel fit_lda(const Eigen::MatrixXd& X, const std::vector<int>& labels,
 //  - the threshold is the prediction interval with the Gaussian rule's false-alarm rate: the
 //    Student-t quantile for N - 2 degrees of freedom times sqrt(1 + 1/(N-1)) (outlier_threshold;
 //    4.00 for large N, 4.09 for N = 225, 5.31 for N = 20, 10.5 for N = 8; checked against scipy).
-std::vector<std::size_t> find_outliers(const std::vector<const Demo*>& demos, double sigma);
+// Why a demo is an outlier: where it lies farthest from its class (the other demos at the same
+// normalised time), in their standard deviations.
+struct OutlierReason {
+  int dof = 0;       // observed DoFs first, then controlled
+  double phase = 0;  // normalised time, 0..1
+  double sd = 0;     // its distance there
+  double threshold = 0;
+};
+std::vector<std::size_t> find_outliers(const std::vector<const Demo*>& demos, double sigma,
+                                       std::vector<OutlierReason>* why = nullptr);
 double outlier_threshold(double sigma, std::size_t n);
 
 struct ClassSplit {
   std::vector<std::string> train, validation, dropped;  // paths relative to the dataset root
+  std::vector<OutlierReason> dropped_why;               // one per dropped demo
 };
 
 struct TrainReport {
