@@ -46,7 +46,7 @@ Eigen::MatrixXd frame_predictions(const ReplayResult& r, const Demo& d, Eigen::M
   Eigen::MatrixXd out(T, dc);
   if (probs != nullptr) probs->resize(T, nc);
   for (Eigen::Index f = 0; f < T; ++f) {
-    auto k = static_cast<long>(std::lround((d.t(f) - d.t(0)) / r.tick_period_s));
+    long k = tick_of(d.t(0), d.t(f), r.tick_period_s);
     k = std::clamp<long>(k, 0, static_cast<long>(r.rows.size()) - 1);
     const auto& row = r.rows[static_cast<std::size_t>(k)];
     for (Eigen::Index j = 0; j < dc; ++j)

@@ -69,9 +69,7 @@ class ControllerReplay final : public ReplayEngine {
     ReplayResult res;
     const double t0 = d.t(0), t_end = d.t(d.t.size() - 1), period = 1.0 / rate_hz;
     res.tick_period_s = period;
-    // The tick nearest the last frame: timestamps written with 6 decimals fall short of whole
-    // periods by up to 4e-5 ticks, so flooring would drop the last frame.
-    const auto ticks = static_cast<Eigen::Index>(std::lround((t_end - t0) / period)) + 1;
+    const auto ticks = static_cast<Eigen::Index>(tick_of(t0, t_end, period)) + 1;
     Eigen::Index frame = 0;
     double se = 0.0;
     std::size_t n_se = 0;

@@ -336,12 +336,10 @@ Members fit_members(const Dataset& data, const TrainSettings& ts, const TrainOpt
   return out;
 }
 
-// The firmware ticks from a demo's first frame to its last, at `rate` Hz: the nearest whole
-// number of ticks, as the replay counts them (timestamps written to 6 decimals fall short of whole
-// periods by up to 4e-5 ticks). A demo recorded at the tick rate spans frames - 1.
+// The ticks from a demo's first frame to its last at `rate` Hz, as the replay counts them: frames
+// - 1 for a demo recorded at the tick rate.
 double ticks_spanned(const Demo& d, double rate) {
-  const double seconds = d.t(d.t.size() - 1) - d.t(0);
-  return static_cast<double>(std::max(1L, std::lround(seconds * rate)));
+  return static_cast<double>(std::max(1L, tick_of(d.t(0), d.t(d.t.size() - 1), 1.0 / rate)));
 }
 
 // Class priors from the demo counts, phase priors, and per class the ensemble: one member per

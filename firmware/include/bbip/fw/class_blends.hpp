@@ -58,8 +58,9 @@ class ClassBlends {
   // ruled out, never the frame.
   Scalar posterior(const Shape& sh, const PriorPredictive<Shape, Scalar>& pp, const Scalar* e,
                    Scalar* q) const {
-    Scalar lg[kH] = {};  // (zeroed: the compiler cannot see that there is a class)
-    Scalar share[kH];    // of class first[h]; the rest goes to second[h]
+    Scalar lg[kH];
+    lg[0] = Scalar(-1e30);  // overwritten below; the compiler cannot see there is a class
+    Scalar share[kH];       // of class first[h]; the rest goes to second[h]
     int first[kH], second[kH];
     int nh = 0;
     for (int c = 0; c < sh.classes(); ++c, ++nh) {

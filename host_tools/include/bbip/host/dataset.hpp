@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstddef>
 #include <filesystem>
 #include <stdexcept>
@@ -63,6 +64,13 @@ struct Demo {
   Eigen::MatrixXd controlled;  // T x |controlled|
   std::size_t frames() const { return static_cast<std::size_t>(t.size()); }
 };
+
+// The tick nearest time t of a clock ticking every period_s from t0: how the replay places a
+// frame on its ticks and how the trainer counts a demo's ticks (timestamps written with 6
+// decimals fall short of whole periods by up to 4e-5 ticks, so flooring would lose one).
+inline long tick_of(double t0, double t, double period_s) {
+  return std::lround((t - t0) / period_s);
+}
 
 // Picks the spec's columns out of a table; throws DataError (line 1, the header) naming every
 // column the spec asks for that the file does not have.
