@@ -40,8 +40,9 @@ int run_synth(const SynthOptions& opt, const std::string& config_path) {
       load_config(config_path.empty() ? default_config_path() : std::filesystem::path(config_path));
   const RobotDescription robot = robot_from(cfg);
   std::printf(
-      "bbip synth: writing %d classes x %d people x %d demos + 2 x %d switching demos to %s\n", 3,
-      opt.participants, opt.demos_per_class, opt.switching_demos, opt.out.c_str());
+      "bbip synth: writing %d classes x %d %speople x %d demos + 2 x %d switching demos to %s\n", 3,
+      opt.participants, opt.population == Population::kHeldOut ? "held-out " : "",
+      opt.demos_per_class, opt.switching_demos, opt.out.c_str());
   const SynthResult r = synthesize(opt, robot);
   std::map<std::string, int> per_label;
   double dmin = 1e9, dmax = 0, clear = 1e9, speed = 0;
@@ -282,6 +283,22 @@ namespace {
 struct SynthArgs {
   SynthOptions options;
   std::string config;
+  std::string population = "home";
+  std::vector<CLI::Option*> counts;  // participants, demos per class, switching demos, glitches
+
+  // The held-out people come as a test set: 6 people x 4 demos of each class and 24 switching
+  // demos per transition by the same people, no glitches; a count given on the command line wins.
+  void apply_population() {
+    if (population != "heldout") return;
+    options.population = Population::kHeldOut;
+    int* fields[] = {&options.participants, &options.demos_per_class, &options.switching_demos};
+    const int heldout[] = {6, 4, 24};
+    for (std::size_t i = 0; i < 3; ++i) {
+      if (counts[i]->count() == 0) *fields[i] = heldout[i];
+    }
+    if (counts[3]->count() == 0) options.outlier_fraction = 0.0;
+    options.switching_participants = options.participants;
+  }
 };
 
 CLI::App* add_synth(CLI::App& app, SynthArgs& a) {
@@ -289,24 +306,33 @@ CLI::App* add_synth(CLI::App& app, SynthArgs& a) {
   auto* s = app.add_subcommand("synth", "write the simulated hug demonstration dataset");
   s->add_option("--out", synth.out, "output dataset directory")->required();
   s->add_option("--seed", synth.seed, "random seed (same seed, same bytes)")->capture_default_str();
-  s->add_option("--participants", synth.participants, "people in the training pool")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 99));
-  s->add_option("--demos-per-class", synth.demos_per_class, "demos per person and class")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 99));
-  s->add_option("--switching-demos", synth.switching_demos, "switching demos per transition")
-      ->capture_default_str()
-      ->check(CLI::Range(0, 999));
+  a.counts.push_back(
+      s->add_option("--participants", synth.participants, "people in the training pool")
+          ->capture_default_str()
+          ->check(CLI::Range(1, 99)));
+  a.counts.push_back(
+      s->add_option("--demos-per-class", synth.demos_per_class, "demos per person and class")
+          ->capture_default_str()
+          ->check(CLI::Range(1, 99)));
+  a.counts.push_back(
+      s->add_option("--switching-demos", synth.switching_demos, "switching demos per transition")
+          ->capture_default_str()
+          ->check(CLI::Range(0, 999)));
   s->add_option("--rate", synth.rate_hz,
                 "frame rate of the demos, Hz (the same hugs at any rate; the model ticks at its "
                 "own rate, filter.tick_rate_hz)")
       ->capture_default_str()
       ->check(CLI::Range(1.0, 1000.0));
-  s->add_option("--outlier-fraction", synth.outlier_fraction,
-                "fraction of non-switching demos with an injected marker glitch")
+  a.counts.push_back(s->add_option("--outlier-fraction", synth.outlier_fraction,
+                                   "fraction of non-switching demos with an injected marker glitch")
+                         ->capture_default_str()
+                         ->check(CLI::Range(0.0, 1.0)));
+  s->add_option("--population", a.population,
+                "home: the training pool and switching people; heldout: a test set of new people "
+                "no default was chosen on (6 people x 4 demos per class, 24 switching demos per "
+                "transition by them; docs/dataset.md)")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(CLI::IsMember({"home", "heldout"}));
   s->add_option("--unswitched", synth.unswitched_out,
                 "also write each switching demo's twin without the switch here (same person and "
                 "noise; for host_tools/scripts/switch_bound.py)");
@@ -413,7 +439,10 @@ int main(int argc, char** argv) {
 
   CLI11_PARSE(app, argc, argv);
   try {
-    if (*s) return run_synth(synth.options, synth.config);
+    if (*s) {
+      synth.apply_population();
+      return run_synth(synth.options, synth.config);
+    }
     if (*d) return run_data(data_dir, data_config);
     if (*t) return run_train(train.data, train.config, train.out, train.single_class);
     if (*in) return run_inspect(inspect_path);

@@ -12,7 +12,39 @@
 #include "bbip/host/random.hpp"
 
 namespace bbip::host {
+
+// What a population of people, and the robot that hugs them, draw from (docs/dataset.md: the home
+// model and the held-out people, side by side).
+struct PopulationModel {
+  struct Range {
+    double lo, hi;
+  };
+  Range height, distance;                // m; distance: chest front, along x
+  double y_sd;                           // lateral offset, m
+  double shoulder_k, shoulder_pm;        // shoulder half-width = k * height * (1 +- pm)
+  double arm_k, arm_pm;                  // arm length (shoulder to wrist), likewise
+  Range lag;                             // reaction lag behind the robot, s
+  double lag_demo_sd;                    // per demo
+  Range gamma;                           // progress warp: <1 eager, >1 hesitant
+  Range lean, head_side;                 // m
+  double habit_y_sd, habit_z_sd;         // per hand and placement, m
+  double perception_width;               // of the robot arm's level (placement_weights)
+  double commit_omega;                   // rad/s, the hand's commitment dynamics
+  Range sway;                            // motion-capture sway amplitude, m
+  double noise_sd;                       // motion-capture white noise, m
+  Range duration, start, length, kappa;  // robot timing (start, length: of the duration)
+  Range amplitude;                       // per arm
+  double ready_sd, joint_sd;             // rad, on the ready pose and on open and wrap
+  Range switch_start;                    // of the motion
+  Range blend;                           // s
+  const char* pool;                      // stream names: the people of the class demos,
+  const char* switching_pool;            //   of the switching demos
+  const char* stream_prefix;             //   and of each demo
+};
+
 namespace {
+
+using Range = PopulationModel::Range;
 
 using Q7 = Eigen::Matrix<double, 7, 1>;
 using V3 = fw::Vec3<double>;
@@ -116,21 +148,51 @@ struct Person {
 };
 constexpr double kFloorZ = -0.93;  // floor in the robot base frame (base on a pedestal)
 
-Person draw_person(RandomStream& r) {
+// clang-format off
+constexpr PopulationModel kHome = {
+    .height = {1.55, 1.90}, .distance = {0.48, 0.62}, .y_sd = 0.03,
+    .shoulder_k = 0.112, .shoulder_pm = 0.05, .arm_k = 0.335, .arm_pm = 0.04,
+    .lag = {0.10, 0.30}, .lag_demo_sd = 0.03, .gamma = {0.8, 1.25},
+    .lean = {0.06, 0.16}, .head_side = {0.04, 0.10}, .habit_y_sd = 0.02, .habit_z_sd = 0.04,
+    .perception_width = 0.10, .commit_omega = 8.0,
+    .sway = {0.002, 0.006}, .noise_sd = 0.001,
+    .duration = {2.0, 5.0}, .start = {0.0, 0.06}, .length = {0.72, 0.85}, .kappa = {0.85, 1.15},
+    .amplitude = {0.9, 1.1}, .ready_sd = 0.02, .joint_sd = 0.04,
+    .switch_start = {0.25, 0.55}, .blend = {0.9, 1.5},
+    .pool = "pool", .switching_pool = "switching-people", .stream_prefix = ""};
+// Written down before it was implemented or run (docs/dataset.md, "The held-out people").
+constexpr PopulationModel kHeldOut = {
+    .height = {1.45, 2.00}, .distance = {0.42, 0.70}, .y_sd = 0.06,
+    .shoulder_k = 0.105, .shoulder_pm = 0.08, .arm_k = 0.35, .arm_pm = 0.06,
+    .lag = {0.25, 0.50}, .lag_demo_sd = 0.05, .gamma = {0.65, 1.5},
+    .lean = {0.02, 0.22}, .head_side = {0.0, 0.14}, .habit_y_sd = 0.03, .habit_z_sd = 0.06,
+    .perception_width = 0.14, .commit_omega = 5.0,
+    .sway = {0.002, 0.010}, .noise_sd = 0.002,
+    .duration = {2.0, 6.5}, .start = {0.0, 0.12}, .length = {0.62, 0.88}, .kappa = {0.7, 1.35},
+    .amplitude = {0.8, 1.2}, .ready_sd = 0.03, .joint_sd = 0.06,
+    .switch_start = {0.15, 0.65}, .blend = {0.7, 2.0},
+    .pool = "heldout-people", .switching_pool = "heldout-people", .stream_prefix = "heldout/"};
+// clang-format on
+
+double draw(RandomStream& r, const Range& x) {
+  return r.uniform(x.lo, x.hi);
+}
+
+Person draw_person(RandomStream& r, const PopulationModel& m) {
   Person p{};
-  p.height = r.uniform(1.55, 1.90);
-  p.distance = r.uniform(0.48, 0.62);  // chest front, along x
-  p.y_offset = r.normal(0.03);
-  p.arm_length = 0.335 * p.height * r.uniform(0.96, 1.04);  // shoulder to wrist
-  p.shoulder_half = 0.112 * p.height * r.uniform(0.95, 1.05);
-  p.lag = r.uniform(0.10, 0.30);   // reaction lag behind the robot, s
-  p.gamma = r.uniform(0.8, 1.25);  // progress warp: <1 eager, >1 hesitant
-  p.lean = r.uniform(0.06, 0.16);  // how far the torso comes forward, m
-  p.head_side = r.uniform(0.04, 0.10);
+  p.height = draw(r, m.height);
+  p.distance = draw(r, m.distance);
+  p.y_offset = r.normal(m.y_sd);
+  p.arm_length = m.arm_k * p.height * r.uniform(1.0 - m.arm_pm, 1.0 + m.arm_pm);
+  p.shoulder_half = m.shoulder_k * p.height * r.uniform(1.0 - m.shoulder_pm, 1.0 + m.shoulder_pm);
+  p.lag = draw(r, m.lag);
+  p.gamma = draw(r, m.gamma);
+  p.lean = draw(r, m.lean);
+  p.head_side = draw(r, m.head_side);
   for (int h = 0; h < 2; ++h) {
     for (int k = 0; k < kPlacements; ++k) {
-      p.style_y[h][k] = r.normal(0.02);
-      p.style_z[h][k] = r.normal(0.04);
+      p.style_y[h][k] = r.normal(m.habit_y_sd);
+      p.style_z[h][k] = r.normal(m.habit_z_sd);
     }
   }
   return p;
@@ -145,15 +207,13 @@ const V3 kDetour[kPlacements] = {V3(0.04, 0.08, -0.03), V3(0.04, 0.05, 0.0), V3(
 // Level fraction of the robot arm (0 low, 0.5 level, 1 high) that each placement answers, and how
 // sharply the person tells them apart.
 constexpr double kPlacementLevel[kPlacements] = {0.0, 0.5, 1.0};
-constexpr double kPerceptionWidth = 0.10;
-// Natural frequency (rad/s) of the hand's commitment to a placement (see generate()).
-constexpr double kCommitOmega = 8.0;
 
-// How much the person commits to each placement, seeing the robot arm at level fraction a.
-void placement_weights(double a, double w[kPlacements]) {
+// How much the person commits to each placement, seeing the robot arm at level fraction a
+// (perception width: PopulationModel::perception_width).
+void placement_weights(double a, double width, double w[kPlacements]) {
   double sum = 0.0;
   for (int k = 0; k < kPlacements; ++k) {
-    const double d = (a - kPlacementLevel[k]) / kPerceptionWidth;
+    const double d = (a - kPlacementLevel[k]) / width;
     w[k] = std::exp(-0.5 * d * d);
     sum += w[k];
   }
@@ -173,7 +233,8 @@ const std::vector<std::string>& HugSimulator::classes() {
   return names;
 }
 
-HugSimulator::HugSimulator(const RobotDescription& robot, double rate_hz) : rate_hz_(rate_hz) {
+HugSimulator::HugSimulator(const RobotDescription& robot, double rate_hz, Population population)
+    : rate_hz_(rate_hz), population_(population == Population::kHeldOut ? &kHeldOut : &kHome) {
   if (robot.chains.size() != 2) {
     throw std::runtime_error("the hug simulator needs a robot with two arm chains (left, right)");
   }
@@ -209,34 +270,35 @@ struct HugSimulator::Impl {
   // class it starts in and the one it ends in.
   static RobotPlan draw_plan(const HugSimulator& sim, RandomStream& r, int from_class, int to_class,
                              double* duration) {
+    const PopulationModel& m = *sim.population_;
     RobotPlan plan;
-    *duration = r.uniform(2.0, 5.0);
-    plan.t0 = r.uniform(0.0, 0.06) * *duration;
-    plan.tm = r.uniform(0.72, 0.85) * *duration;
-    plan.kappa = r.uniform(0.85, 1.15);
+    *duration = draw(r, m.duration);
+    plan.t0 = draw(r, m.start) * *duration;
+    plan.tm = draw(r, m.length) * *duration;
+    plan.kappa = draw(r, m.kappa);
     plan.switching = from_class != to_class;
     if (plan.switching) {
-      // The switch starts 25-55 % into the robot's motion and blends over 0.9-1.5 s (Baxter's
-      // joints move at most 1.5 rad/s).
-      plan.switch_t = plan.t0 + r.uniform(0.25, 0.55) * plan.tm;
-      plan.switch_duration = r.uniform(0.9, 1.5);
+      // Home: the switch starts 25-55 % into the robot's motion and blends over 0.9-1.5 s
+      // (Baxter's joints move at most 1.5 rad/s).
+      plan.switch_t = plan.t0 + draw(r, m.switch_start) * plan.tm;
+      plan.switch_duration = draw(r, m.blend);
     }
     for (int arm = 0; arm < 2; ++arm) {
       const auto& chain = arm == 0 ? sim.left_ : sim.right_;
       const Q7 mirror = arm == 0 ? Q7::Ones() : kMirror;
-      const double amplitude = r.uniform(0.9, 1.1);
+      const double amplitude = draw(r, m.amplitude);
       Q7 rest_noise;
       for (int j = 0; j < 7; ++j)
-        rest_noise(j) = r.normal(0.02);
+        rest_noise(j) = r.normal(m.ready_sd);
       const Q7 rest = clamp_to_limits(mirror.cwiseProduct(kReady) + rest_noise, chain);
       for (int k = 0; k < 2; ++k) {
         const int cls = k == 0 ? from_class : to_class;
         const Level lvl = kClassLevels[cls][arm];
         Q7 n_open, n_wrap;
         for (int j = 0; j < 7; ++j)
-          n_open(j) = r.normal(0.04);
+          n_open(j) = r.normal(m.joint_sd);
         for (int j = 0; j < 7; ++j)
-          n_wrap(j) = r.normal(0.04);
+          n_wrap(j) = r.normal(m.joint_sd);
         const Q7 open = rest + mirror.cwiseProduct(amplitude * (kOpen[lvl] - kReady)) + n_open;
         const Q7 wrap = clamp_to_limits(
             rest + mirror.cwiseProduct(amplitude * (kWrap[lvl] - kReady)) + n_wrap, chain);
@@ -257,9 +319,9 @@ struct HugSimulator::Impl {
     double wob_a[9] = {}, wob_f[9] = {}, wob_p[9] = {};
 
     DemoPerson(const HugSimulator& s, const Person& p, RandomStream& r) : sim(s), person(p) {
-      lag = std::max(0.03, person.lag + r.normal(0.03));
+      lag = std::max(0.03, person.lag + r.normal(sim.population_->lag_demo_sd));
       for (int k = 0; k < 9; ++k) {
-        wob_a[k] = r.uniform(0.002, 0.006);
+        wob_a[k] = draw(r, sim.population_->sway);
         wob_f[k] = r.uniform(0.3, 1.2);
         wob_p[k] = r.uniform(0.0, 2.0 * kPi);
       }
@@ -290,16 +352,15 @@ struct HugSimulator::Impl {
         const double side = h == 0 ? -1.0 : 1.0;
         const V3 mirror(1.0, side, 1.0);
         double perceived[kPlacements];
-        placement_weights(h == 0 ? a_left : a_right, perceived);
+        placement_weights(h == 0 ? a_left : a_right, sim.population_->perception_width, perceived);
         double* w = committed[h];
         double* wd = committed_rate[h];
         for (int k = 0; k < kPlacements; ++k) {
           if (i == 0) {
             w[k] = perceived[k];
-          } else {  // semi-implicit Euler at the frame rate (omega dt = 0.07: stable)
-            wd[k] +=
-                (kCommitOmega * kCommitOmega * (perceived[k] - w[k]) - 2.0 * kCommitOmega * wd[k]) /
-                sim.rate_hz_;
+          } else {  // semi-implicit Euler at the frame rate (omega dt <= 0.27 at 30 Hz: stable)
+            const double om = sim.population_->commit_omega;
+            wd[k] += (om * om * (perceived[k] - w[k]) - 2.0 * om * wd[k]) / sim.rate_hz_;
             w[k] += wd[k] / sim.rate_hz_;
           }
         }
@@ -400,15 +461,15 @@ GeneratedDemo HugSimulator::generate(std::uint64_t seed, const std::string& stre
                                      bool allow_glitch, double outlier_fraction) const {
   const auto up = static_cast<std::uint64_t>(person_index);
   const auto ud = static_cast<std::uint64_t>(demo_index);
-  const std::string pool = from_class == to_class ? "pool" : "switching-people";
+  const std::string pool = from_class == to_class ? population_->pool : population_->switching_pool;
   RandomStream prng(stream_seed(seed, pool, up, 0, 0));
-  const Person person = draw_person(prng);
+  const Person person = draw_person(prng, *population_);
   const auto& names = classes();
   const std::string label = from_class == to_class
                                 ? names[static_cast<std::size_t>(from_class)]
                                 : names[static_cast<std::size_t>(from_class)] + "_to_" +
                                       names[static_cast<std::size_t>(to_class)];
-  const std::string stream_name = stream + "/" + label;
+  const std::string stream_name = population_->stream_prefix + stream + "/" + label;
   for (std::uint64_t attempt = 0; attempt < 50; ++attempt) {
     RandomStream r(stream_seed(seed, stream_name, up, ud, attempt));
     double duration = 0;
@@ -451,7 +512,7 @@ GeneratedDemo HugSimulator::generate(std::uint64_t seed, const std::string& stre
       // sees the same noise.
       double noise[9];
       for (double& v : noise)
-        v = r.normal(0.001);
+        v = r.normal(population_->noise_sd);
       double obs[9];
       who.frame(plan, t, i, committed, committed_rate, noise, obs);
       if (plan.switching) {
@@ -518,7 +579,7 @@ SynthResult synthesize(const SynthOptions& o, const RobotDescription& robot) {
   prepare_output(o.out, o.overwrite);
   if (!o.unswitched_out.empty()) prepare_output(o.unswitched_out, o.overwrite);
   const auto start = std::chrono::steady_clock::now();
-  const HugSimulator sim(robot, o.rate_hz);
+  const HugSimulator sim(robot, o.rate_hz, o.population);
   SynthResult res;
   res.header = sim.header();
   namespace fs = std::filesystem;

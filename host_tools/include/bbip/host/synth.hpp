@@ -18,6 +18,11 @@
 
 namespace bbip::host {
 
+// Whom the simulator draws: the home model (the training pool and the switching people) or the
+// held-out people, a third person model no default is chosen on (docs/dataset.md).
+enum class Population { kHome, kHeldOut };
+struct PopulationModel;  // what a population draws from (synth.cpp)
+
 struct SynthOptions {
   std::filesystem::path out;
   std::uint64_t seed = 1;
@@ -27,6 +32,7 @@ struct SynthOptions {
   int switching_participants = 5;  // new people (not in the training pool)
   double rate_hz = 120.0;
   double outlier_fraction = 0.02;  // non-switching demos that get a marker glitch
+  Population population = Population::kHome;
   // When set, each switching demo's unswitched twin is written to
   // <unswitched_out>/<transition>/<name>.csv (same person, draws and noise; the robot never
   // switches): what the demo would have been without the switch, for the information bound
@@ -70,7 +76,8 @@ struct GeneratedDemo {
 class HugSimulator {
  public:
   // `robot` must have two 7-joint chains (left, right) in that order.
-  explicit HugSimulator(const RobotDescription& robot, double rate_hz = 120.0);
+  explicit HugSimulator(const RobotDescription& robot, double rate_hz = 120.0,
+                        Population population = Population::kHome);
 
   static const std::vector<std::string>& classes();  // left_high, middle, right_high
   std::vector<std::string> header() const;
@@ -87,6 +94,7 @@ class HugSimulator {
   fw::ArmChain<double, 7> right_{};
   std::vector<fw::Capsule<double>> left_caps_, right_caps_;
   double rate_hz_;
+  const PopulationModel* population_;
   double wrap_z_low_ = 0, wrap_z_high_ = 0;
 };
 
