@@ -9,6 +9,7 @@ add_library(bbip_host STATIC
   src/dataset.cpp
   src/geometry.cpp
   src/model.cpp
+  src/outliers.cpp
   src/synth.cpp
   src/train.cpp
   src/urdf_model.cpp)

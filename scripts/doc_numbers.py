@@ -148,9 +148,9 @@ def main():
     glitches = int(grab(r"marker glitches injected: (\d+)", job, "glitch count"))
     demos = int(grab(r"(\d+) demos read in", job, "demo count"))
     dropped = int(grab(r"dropped (\d+) \(", job, "dropped count"))
-    c.quote("docs/training.md", r"all (\d+) injected glitches are dropped, and so are (\d+) demos",
-            (str(glitches), str(dropped - glitches)))
-    c.quote("docs/training.md", r"\((\d+) of (\d+); the paper dropped", (str(dropped), str(demos)))
+    c.quote("docs/training.md",
+            r"all\s+(\d+) injected glitches are dropped \([^)]*\) and (\d+) of the (\d+) natural demos",
+            (str(glitches), str(dropped - glitches), str(demos - glitches)))
     mse = re.findall(r"MSE ([0-9.]+) rad\^2", job)
     c.quote("README.md", r"On this hug B-BIP's error is ([0-9.]+) rad² and plain BIP's ([0-9.]+)\.",
             tuple(f"{float(v):.4f}" for v in mse[:2]))

@@ -193,11 +193,12 @@ set(_golden ${PROJECT_SOURCE_DIR}/tests/golden/left_high_to_right_high_s01_d01)
 add_test(NAME golden.switching_replay
   COMMAND ${BBIP_CLI}/golden_replay.sh $<TARGET_FILE:bbip> ${PROJECT_SOURCE_DIR}/codegen/models/hug_default.blob
           ${_golden} default ${CMAKE_CURRENT_BINARY_DIR}/golden_replay.csv)
-# The same demo with the frame-alone evidence (no look-ahead) gives, bit for bit, what the
-# default gave before the look-ahead and its smoothing were added (commit 751a611's golden
-# file), and with the pure-class evidence too (no blend hypotheses) what it gave before the blends
-# were added (commit 0ef77cf's): --evidence-lookahead 0 --class-smoothing 0 and --class-blends 0
-# are those evidences, unchanged.
+# The same demo with the frame-alone evidence (no look-ahead) and with the pure-class evidence
+# too (no blend hypotheses): --evidence-lookahead 0 --class-smoothing 0 and --class-blends 0 are
+# the evidences before the look-ahead and the blends were added. Until the default model changed
+# (the outlier rule of issue 20) these files were bit for bit what the default gave before those
+# additions (commits 751a611 and 0ef77cf); they are regenerated, like the default's, with each new
+# default model.
 add_test(NAME golden.switching_replay_frame_evidence
   COMMAND ${BBIP_CLI}/golden_replay.sh $<TARGET_FILE:bbip> ${PROJECT_SOURCE_DIR}/codegen/models/hug_default.blob
           ${_golden} frame_evidence ${CMAKE_CURRENT_BINARY_DIR}/golden_replay_frame.csv
@@ -254,6 +255,7 @@ set_tests_properties(data.eval_test_dir_trains_on_every_demo PROPERTIES LABELS "
 # Time, not frames: any frame rate, jitter and gaps replay at the model's tick rate; the same hugs
 # at 30, 40, 60 and 120 Hz give the same errors.
 bbip_add_gtest(rate_test LABELS data SOURCES host_tools/rate_test.cpp LIBS bbip_replay)
+bbip_add_gtest(outliers_test LABELS data SOURCES host_tools/outliers_test.cpp)
 add_test(NAME data.same_hugs_at_any_rate
   COMMAND ${BBIP_CLI}/rates.sh $<TARGET_FILE:bbip> ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_rates.py
           ${_eval}/rates)

@@ -29,66 +29,6 @@ void seeded_shuffle(std::vector<T>& v, std::uint64_t seed) {
   RandomStream(seed).shuffle(v);
 }
 
-Eigen::MatrixXd resample(const Demo& d, int points) {
-  const Eigen::Index n = static_cast<Eigen::Index>(d.frames());
-  const Eigen::Index D = d.observed.cols() + d.controlled.cols();
-  Eigen::MatrixXd all(n, D);
-  all << d.observed, d.controlled;
-  Eigen::MatrixXd out(points, D);
-  for (int i = 0; i < points; ++i) {
-    const double x = static_cast<double>(i) / (points - 1) * static_cast<double>(n - 1);
-    const auto i0 = static_cast<Eigen::Index>(std::floor(x));
-    const Eigen::Index i1 = std::min(i0 + 1, n - 1);
-    const double f = x - static_cast<double>(i0);
-    out.row(i) = (1.0 - f) * all.row(i0) + f * all.row(i1);
-  }
-  return out;
-}
-
-// Regularised incomplete beta I_x(a, b) (continued fraction, Lentz; bounded iterations).
-double beta_cf(double a, double b, double x) {
-  constexpr double kTiny = 1e-300;
-  const double qab = a + b, qap = a + 1.0, qam = a - 1.0;
-  double c = 1.0, d = 1.0 - qab * x / qap;
-  if (std::abs(d) < kTiny) d = kTiny;
-  d = 1.0 / d;
-  double h = d;
-  for (int m = 1; m <= 300; ++m) {
-    const double m2 = 2.0 * m;
-    double aa = m * (b - m) * x / ((qam + m2) * (a + m2));
-    d = 1.0 + aa * d;
-    if (std::abs(d) < kTiny) d = kTiny;
-    c = 1.0 + aa / c;
-    if (std::abs(c) < kTiny) c = kTiny;
-    d = 1.0 / d;
-    h *= d * c;
-    aa = -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2));
-    d = 1.0 + aa * d;
-    if (std::abs(d) < kTiny) d = kTiny;
-    c = 1.0 + aa / c;
-    if (std::abs(c) < kTiny) c = kTiny;
-    d = 1.0 / d;
-    const double del = d * c;
-    h *= del;
-    if (std::abs(del - 1.0) < 1e-15) break;
-  }
-  return h;
-}
-
-double incomplete_beta(double a, double b, double x) {
-  if (x <= 0.0) return 0.0;
-  if (x >= 1.0) return 1.0;
-  const double bt = std::exp(std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) +
-                             a * std::log(x) + b * std::log(1.0 - x));
-  if (x < (a + 1.0) / (a + b + 2.0)) return bt * beta_cf(a, b, x) / a;
-  return 1.0 - bt * beta_cf(b, a, 1.0 - x) / b;
-}
-
-// P(|T| > x) for Student's t with nu degrees of freedom.
-double t_two_sided_tail(double x, double nu) {
-  return incomplete_beta(nu / 2.0, 0.5, nu / (nu + x * x));
-}
-
 std::string relative_to(const std::filesystem::path& p, const std::filesystem::path& root) {
   return p.lexically_relative(root).generic_string();  // no symlink resolution
 }
@@ -200,62 +140,6 @@ LdaModel fit_lda(const Eigen::MatrixXd& X, const std::vector<int>& labels,
   lda.coef = (means.rowwise() - lda.mean.transpose()) * lda.projection;  // C x k
   lda.intercept = -0.5 * lda.coef.rowwise().squaredNorm() + priors.array().log().matrix();
   return lda;
-}
-
-double outlier_threshold(double sigma, std::size_t n) {
-  // A new demo compared with the mean and sd of k = n - 1 others: (x - mean) / (sd sqrt(1 + 1/k))
-  // is Student-t with k - 1 degrees of freedom. Keep the Gaussian rule's false-alarm rate.
-  const double p = std::erfc(sigma / std::sqrt(2.0));
-  const double k = static_cast<double>(n - 1);
-  const double nu = k - 1.0;
-  double lo = 0.0, hi = 1e7;
-  for (int it = 0; it < 200; ++it) {
-    const double mid = 0.5 * (lo + hi);
-    if (t_two_sided_tail(mid, nu) > p) {
-      lo = mid;
-    } else {
-      hi = mid;
-    }
-  }
-  return 0.5 * (lo + hi) * std::sqrt(1.0 + 1.0 / k);
-}
-
-std::vector<std::size_t> find_outliers(const std::vector<const Demo*>& demos, double sigma,
-                                       std::vector<OutlierReason>* why) {
-  std::vector<std::size_t> out;
-  const std::size_t n = demos.size();
-  if (sigma <= 0.0 || n < 3) return out;
-  const double threshold = outlier_threshold(sigma, n);
-  constexpr int kPoints = 100;
-  std::vector<Eigen::MatrixXd> r;
-  r.reserve(n);
-  for (const auto* d : demos)
-    r.push_back(resample(*d, kPoints));
-  Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(r[0].rows(), r[0].cols());
-  Eigen::MatrixXd sq = sum;
-  for (const auto& m : r) {
-    sum += m;
-    sq += m.cwiseProduct(m);
-  }
-  const double k = static_cast<double>(n - 1);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::MatrixXd mean = (sum - r[i]) / k;
-    const Eigen::MatrixXd var =
-        ((sq - r[i].cwiseProduct(r[i])) / k - mean.cwiseProduct(mean)).cwiseMax(0.0) *
-        (k / (k - 1.0));
-    const Eigen::MatrixXd z =
-        (r[i] - mean).cwiseAbs().cwiseQuotient(var.cwiseSqrt().cwiseMax(1e-9));
-    Eigen::Index point = 0, dof = 0;
-    const double worst = z.maxCoeff(&point, &dof);
-    if (worst > threshold) {
-      out.push_back(i);
-      if (why != nullptr) {
-        why->push_back(
-            {static_cast<int>(dof), static_cast<double>(point) / (kPoints - 1), worst, threshold});
-      }
-    }
-  }
-  return out;
 }
 
 namespace {

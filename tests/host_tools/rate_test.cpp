@@ -37,8 +37,15 @@ TEST(Rate, JitteredMissingFramesAtFortyHertzReachTheController) {
   EXPECT_EQ(r.counters.updates, static_cast<std::uint32_t>(n));  // every frame, once
   EXPECT_EQ(r.counters.ticks, r.counters.updates + r.counters.predict_only);
   EXPECT_NEAR(static_cast<double>(r.rows.size()), static_cast<double>(at120.rows.size()), 3.0);
-  // The phase follows time, not frames: it ends where the 120 Hz replay's does.
-  EXPECT_NEAR(r.rows.back().phase, at120.rows.back().phase, 0.05);
+  // The phase follows time, not frames: tick for tick it stays near the 120 Hz replay's. (With
+  // one frame per tick assumed, B-BIP's phase ran three times too fast: 0.85 a fifth of the way
+  // in, 0.6 ahead of time.) Measured with the default model: at most 0.088 apart (a third of the
+  // updates leave the estimate behind); the bound leaves room for another model, not for the bug.
+  double apart = 0.0;
+  for (std::size_t k = 0; k < std::min(r.rows.size(), at120.rows.size()); ++k)
+    apart = std::max(apart, std::abs(r.rows[k].phase - at120.rows[k].phase));
+  std::printf("phase at most %.3f from the 120 Hz replay's\n", apart);
+  EXPECT_LT(apart, 0.15);
   std::printf("40 Hz with jitter and a gap: %u of %zu ticks updated, MSE %.5f (120 Hz: %.5f)\n",
               r.counters.updates, r.rows.size(), r.mse, at120.mse);
   EXPECT_LT(r.mse, 2.0 * at120.mse);

@@ -133,6 +133,11 @@ TEST(Train, OutlierThresholdIsTheStudentTPredictionInterval) {
   EXPECT_NEAR(outlier_threshold(4.0, 20), 5.311889780266684, 1e-8);
   EXPECT_NEAR(outlier_threshold(4.0, 225), 4.08663069275812, 1e-8);
   EXPECT_NEAR(outlier_threshold(4.0, 100000), 4.000190010813062, 1e-8);
+  // Shared among D = 23 DoFs: p / 23.
+  EXPECT_NEAR(outlier_threshold(4.0, 8, 23), 18.05492423803796, 1e-6);
+  EXPECT_NEAR(outlier_threshold(4.0, 20, 23), 6.8781586220335695, 1e-7);
+  EXPECT_NEAR(outlier_threshold(4.0, 225, 23), 4.8226435905292275, 1e-8);
+  EXPECT_NEAR(outlier_threshold(4.0, 100000, 23), 4.688653651402702, 1e-8);
 }
 
 TEST(Train, LeaveOneOutOutliersFindAGlitchInASmallClass) {
@@ -154,7 +159,7 @@ TEST(Train, LeaveOneOutOutliersFindAGlitchInASmallClass) {
   EXPECT_GE(why[0].phase, 30.0 / frames - 0.02);
   EXPECT_LE(why[0].phase, 36.0 / frames + 0.02);
   EXPECT_GT(why[0].sd, why[0].threshold);
-  EXPECT_EQ(why[0].threshold, outlier_threshold(4.0, 8));
+  EXPECT_EQ(why[0].threshold, outlier_threshold(4.0, 8, 3));  // 2 observed + 1 controlled DoF
   EXPECT_TRUE(find_outliers(demos, 0.0).empty());  // disabled
 }
 
@@ -238,10 +243,10 @@ TEST(Train, InjectedGlitchesAreDropped) {
               good_dropped, good);
   EXPECT_GT(glitched, 0);
   EXPECT_EQ(glitched + good, 225);
-  // A rule that dropped everything would drop every glitch too. The 4-sigma rule also drops the
-  // natural tails of 15 people's spread: 13 of the default dataset's 661 good demos (2 %), and 5
-  // of 202 here (2.5 %). The bound, 10 (5 %), is twice that.
-  EXPECT_LE(good_dropped, 10);
+  // A rule that dropped everything would drop every glitch too. The rule also drops some natural
+  // tails of 15 people's spread: 4 of the default dataset's 661 good demos, and 1 of 202 here.
+  // The bound is issue 20's: at most 1 % of the natural demos.
+  EXPECT_LE(good_dropped, good / 100);
 }
 
 TEST(Train, ModelStructure) {

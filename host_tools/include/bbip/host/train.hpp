@@ -10,6 +10,7 @@
 #include "bbip/host/config.hpp"
 #include "bbip/host/dataset.hpp"
 #include "bbip/host/model.hpp"
+#include "bbip/host/outliers.hpp"
 
 namespace bbip::host {
 
@@ -28,27 +29,6 @@ Eigen::MatrixXd fit_weights(const Eigen::MatrixXd& values, const Eigen::VectorXd
 // class priors. X: N x Do frames, labels in [0, C).
 LdaModel fit_lda(const Eigen::MatrixXd& X, const std::vector<int>& labels,
                  const Eigen::VectorXd& priors);
-
-// Indices of the outlier demos among `demos` (all of one class). The paper's rule: a demo is an
-// outlier when any DoF, at any of 100 points of normalised time, leaves `sigma` standard
-// deviations of the class there. Made sound for small classes in two ways:
-//  - leave-one-out: the demo is compared with the mean and sd of the *other* demos (with plain
-//    statistics a class of N demos can never show more than (N-1)/sqrt(N) sigma, so an outlier
-//    hides in a small class by inflating the spread);
-//  - the threshold is the prediction interval with the Gaussian rule's false-alarm rate: the
-//    Student-t quantile for N - 2 degrees of freedom times sqrt(1 + 1/(N-1)) (outlier_threshold;
-//    4.00 for large N, 4.09 for N = 225, 5.31 for N = 20, 10.5 for N = 8; checked against scipy).
-// Why a demo is an outlier: where it lies farthest from its class (the other demos at the same
-// normalised time), in their standard deviations.
-struct OutlierReason {
-  int dof = 0;       // observed DoFs first, then controlled
-  double phase = 0;  // normalised time, 0..1
-  double sd = 0;     // its distance there
-  double threshold = 0;
-};
-std::vector<std::size_t> find_outliers(const std::vector<const Demo*>& demos, double sigma,
-                                       std::vector<OutlierReason>* why = nullptr);
-double outlier_threshold(double sigma, std::size_t n);
 
 struct ClassSplit {
   std::vector<std::string> train, validation, dropped;  // paths relative to the dataset root
