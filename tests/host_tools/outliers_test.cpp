@@ -119,23 +119,14 @@ TEST(Outliers, DefaultDatasetLosesEveryGlitchAndAtMostOnePercentOfTheRest) {
   const Dataset ds = read_dataset(o.out, cfg.columns, false);
   const auto dropped = dropped_demos(ds, cfg.train.outlier_sigma);
   const auto truth = bbip::test::read_synth_truth(o.out / "synth_truth.csv");
-  int glitched = 0, natural = 0, natural_dropped = 0;
-  for (const auto& cols : truth.rows) {
-    ASSERT_GT(cols.size(), 9u);
-    if (cols[0].rfind("switching/", 0) == 0) continue;
-    if (!cols[9].empty()) {
-      ++glitched;
-      EXPECT_TRUE(dropped.count(cols[0])) << cols[0] << " (" << cols[9] << ") was kept";
-    } else {
-      ++natural;
-      natural_dropped += static_cast<int>(dropped.count(cols[0]));
-    }
-  }
-  std::printf("glitches %d, all dropped; natural demos dropped %d of %d\n", glitched,
-              natural_dropped, natural);
-  EXPECT_EQ(glitched, 14);
-  EXPECT_EQ(glitched + natural, 675);
-  EXPECT_LE(natural_dropped, natural / 100);
+  const auto d = bbip::test::tally_drops(truth, dropped);
+  for (const auto& g : d.glitches_kept)
+    ADD_FAILURE() << g << " was kept";
+  std::printf("glitches %d, kept %zu; natural demos dropped %d of %d\n", d.glitched,
+              d.glitches_kept.size(), d.natural_dropped, d.natural);
+  EXPECT_EQ(d.glitched, 14);
+  EXPECT_EQ(d.glitched + d.natural, 675);
+  EXPECT_LE(d.natural_dropped, d.natural / 100);
 }
 
 TEST(Outliers, SmallCleanSetsLoseNoDemo) {

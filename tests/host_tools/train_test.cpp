@@ -160,7 +160,7 @@ TEST(Train, LeaveOneOutOutliersFindAGlitchInASmallClass) {
   EXPECT_LE(why[0].phase, 36.0 / frames + 0.02);
   EXPECT_GT(why[0].sd, why[0].threshold);
   EXPECT_EQ(why[0].threshold, outlier_threshold(4.0, 8, 3));  // 2 observed + 1 controlled DoF
-  EXPECT_TRUE(find_outliers(demos, 0.0).empty());  // disabled
+  EXPECT_TRUE(find_outliers(demos, 0.0).empty());             // disabled
 }
 
 struct Trained {
@@ -228,25 +228,17 @@ TEST(Train, InjectedGlitchesAreDropped) {
   std::set<std::string> dropped;
   for (const auto& [cls, s] : t.report.split)
     dropped.insert(s.dropped.begin(), s.dropped.end());
-  int glitched = 0, good = 0, good_dropped = 0;
-  for (const auto& cols : truth.rows) {
-    ASSERT_GT(cols.size(), 9u);
-    if (!cols[9].empty()) {
-      ++glitched;
-      EXPECT_TRUE(dropped.count(cols[0])) << cols[0] << " (" << cols[9] << ") was not dropped";
-    } else {
-      ++good;
-      good_dropped += static_cast<int>(dropped.count(cols[0]));
-    }
-  }
-  std::printf("glitched demos %d (all dropped), good demos dropped %d of %d\n", glitched,
-              good_dropped, good);
-  EXPECT_GT(glitched, 0);
-  EXPECT_EQ(glitched + good, 225);
+  const auto d = bbip::test::tally_drops(truth, dropped);
+  for (const auto& g : d.glitches_kept)
+    ADD_FAILURE() << g << " was not dropped";
+  std::printf("glitched demos %d, kept %zu; natural demos dropped %d of %d\n", d.glitched,
+              d.glitches_kept.size(), d.natural_dropped, d.natural);
+  EXPECT_GT(d.glitched, 0);
+  EXPECT_EQ(d.glitched + d.natural, 225);
   // A rule that dropped everything would drop every glitch too. The rule also drops some natural
-  // tails of 15 people's spread: 4 of the default dataset's 661 good demos, and 1 of 202 here.
+  // tails of 15 people's spread: 3 of the default dataset's 661 natural demos, and 1 of 202 here.
   // The bound is issue 20's: at most 1 % of the natural demos.
-  EXPECT_LE(good_dropped, good / 100);
+  EXPECT_LE(d.natural_dropped, d.natural / 100);
 }
 
 TEST(Train, ModelStructure) {
