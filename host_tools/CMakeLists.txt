@@ -22,7 +22,8 @@ target_link_libraries(bbip_host
 
 # The replay harness and the evaluator: the firmware's controller tick in a capacity shape, so a
 # model of any dimensions replays with no build at run time (host_tools/src/replay.cpp).
-add_library(bbip_replay STATIC src/replay.cpp src/eval.cpp src/promp.cpp src/filter_options.cpp)
+add_library(bbip_replay STATIC src/replay.cpp src/eval.cpp src/promp.cpp src/filter_options.cpp
+  src/tune.cpp)
 target_include_directories(bbip_replay PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(bbip_replay
   PUBLIC bbip_host bbip_firmware CLI11::CLI11

@@ -252,10 +252,17 @@ add_test(NAME data.eval_test_dir_trains_on_every_demo
           $<TARGET_FILE:make_toy_dataset> ${_eval}/test_dir)
 set_tests_properties(data.eval_test_dir_trains_on_every_demo PROPERTIES LABELS "data;eval"
   TIMEOUT 600)
+# bbip eval --tune: cross-validation over the training demos, and both models trained with it.
+add_test(NAME data.eval_tune_trains_with_what_it_chose
+  COMMAND ${BBIP_CLI}/eval_tune.sh $<TARGET_FILE:bbip> ${BBIP_EXPECT_RUN}
+          $<TARGET_FILE:make_toy_dataset> ${_eval}/tune)
+set_tests_properties(data.eval_tune_trains_with_what_it_chose PROPERTIES LABELS "data;eval"
+  TIMEOUT 600)
 # Time, not frames: any frame rate, jitter and gaps replay at the model's tick rate; the same hugs
 # at 30, 40, 60 and 120 Hz give the same errors.
 bbip_add_gtest(rate_test LABELS data SOURCES host_tools/rate_test.cpp LIBS bbip_replay)
 bbip_add_gtest(outliers_test LABELS data SOURCES host_tools/outliers_test.cpp)
+bbip_add_gtest(tune_test LABELS data SOURCES host_tools/tune_test.cpp LIBS bbip_replay)
 add_test(NAME data.same_hugs_at_any_rate
   COMMAND ${BBIP_CLI}/rates.sh $<TARGET_FILE:bbip> ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_rates.py
           ${_eval}/rates)

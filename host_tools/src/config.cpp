@@ -2,7 +2,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <charconv>
 #include <cstdio>
+#include <fstream>
 #include <set>
 #include <sstream>
 
@@ -37,6 +39,13 @@ std::string number_text(double v) {
   return o.str();
 }
 
+// The shortest text that reads back as exactly v.
+std::string exact_text(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
 }  // namespace
 
 Config load_config(const std::filesystem::path& path) {
@@ -50,7 +59,8 @@ Config load_config(const std::filesystem::path& path) {
     throw ConfigError(file + ": " + e.what());
   }
   if (!root.IsMap()) throw ConfigError(file + ": expected a mapping at the top level");
-  static const std::set<std::string> known = {"dataset", "robot", "basis", "filter", "training"};
+  static const std::set<std::string> known = {"dataset", "robot",    "basis",
+                                              "filter",  "training", "single_class"};
   for (const auto& kv : root) {
     const auto key = kv.first.as<std::string>();
     if (key == "observed" || key == "controlled" || key == "units") {
@@ -145,6 +155,23 @@ Config load_config(const std::filesystem::path& path) {
   number(training, "training", "validation_fraction", ts.validation_fraction, 0.0, 0.9);
   number(training, "training", "outlier_sigma", ts.outlier_sigma, 0.0, 1e3);
 
+  if (root["single_class"]) {
+    const YAML::Node sc = section(
+        "single_class", {"basis_count", "basis_width", "measurement_noise_scale", "process_noise"});
+    TrainSettings bip = ts;
+    std::vector<std::string> ignored;
+    std::swap(ignored, cfg.defaulted);  // a key left out here is B-BIP's value, not a default
+    tmp = bip.basis_count;
+    number(sc, "single_class", "basis_count", tmp, 1, 64);
+    bip.basis_count = static_cast<int>(tmp);
+    if (tmp != static_cast<double>(bip.basis_count))
+      throw ConfigError(file + ": 'single_class.basis_count' must be an integer");
+    number(sc, "single_class", "basis_width", bip.basis_width, 1e-6, 10.0);
+    number(sc, "single_class", "measurement_noise_scale", bip.measurement_noise_scale, 1e-6, 1e6);
+    number(sc, "single_class", "process_noise", bip.process_noise, 0.0, 1.0);
+    std::swap(ignored, cfg.defaulted);
+    cfg.single_class_train = bip;
+  }
   if (const YAML::Node robot = root["robot"]) {
     if (!robot.IsMap() || !robot["urdf"] || !robot["chains"] || !robot["chains"].IsSequence()) {
       throw ConfigError(file + ": 'robot' needs 'urdf' and a list of 'chains'");
@@ -171,6 +198,64 @@ Config load_config(const std::filesystem::path& path) {
 
 std::filesystem::path default_config_path() {
   return std::filesystem::path(BBIP_SOURCE_DIR) / "host_tools/config/hug_default.yaml";
+}
+
+void write_config(const Config& c, const std::filesystem::path& path, const std::string& comment) {
+  YAML::Emitter e;
+  e << YAML::BeginMap;
+  e << YAML::Key << "dataset" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "observed" << YAML::Value << YAML::Flow << c.columns.observed;
+  e << YAML::Key << "controlled" << YAML::Value << YAML::Flow << c.columns.controlled;
+  if (!c.units.observed.empty() || !c.units.controlled.empty()) {
+    e << YAML::Key << "units" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    if (!c.units.observed.empty()) e << YAML::Key << "observed" << YAML::Value << c.units.observed;
+    if (!c.units.controlled.empty())
+      e << YAML::Key << "controlled" << YAML::Value << c.units.controlled;
+    e << YAML::EndMap;
+  }
+  e << YAML::EndMap;
+  if (!c.robot.urdf.empty()) {
+    e << YAML::Key << "robot" << YAML::Value << YAML::BeginMap;
+    e << YAML::Key << "urdf" << YAML::Value << std::filesystem::absolute(c.robot.urdf).string();
+    e << YAML::Key << "chains" << YAML::Value << YAML::BeginSeq;
+    for (const auto& [root, tip] : c.robot.chains) {
+      e << YAML::Flow << YAML::BeginMap << YAML::Key << "root" << YAML::Value << root << YAML::Key
+        << "tip" << YAML::Value << tip << YAML::EndMap;
+    }
+    e << YAML::EndSeq << YAML::EndMap;
+  }
+  const TrainSettings& t = c.train;
+  e << YAML::Key << "basis" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "count" << YAML::Value << t.basis_count;
+  e << YAML::Key << "width" << YAML::Value << exact_text(t.basis_width);
+  e << YAML::Key << "ridge" << YAML::Value << exact_text(t.ridge) << YAML::EndMap;
+  e << YAML::Key << "filter" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "phase_prior_variance" << YAML::Value << exact_text(t.phase_prior_variance);
+  e << YAML::Key << "process_noise" << YAML::Value << exact_text(t.process_noise);
+  e << YAML::Key << "measurement_noise_scale" << YAML::Value
+    << exact_text(t.measurement_noise_scale);
+  e << YAML::Key << "tick_rate_hz" << YAML::Value << exact_text(t.tick_rate_hz) << YAML::EndMap;
+  e << YAML::Key << "training" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "ensemble_capacity" << YAML::Value << t.ensemble_capacity;
+  e << YAML::Key << "split_seed" << YAML::Value << t.split_seed;
+  e << YAML::Key << "validation_fraction" << YAML::Value << exact_text(t.validation_fraction);
+  e << YAML::Key << "outlier_sigma" << YAML::Value << exact_text(t.outlier_sigma) << YAML::EndMap;
+  if (c.single_class_train) {
+    const TrainSettings& b = *c.single_class_train;
+    e << YAML::Key << "single_class" << YAML::Value << YAML::BeginMap;
+    e << YAML::Key << "basis_count" << YAML::Value << b.basis_count;
+    e << YAML::Key << "basis_width" << YAML::Value << exact_text(b.basis_width);
+    e << YAML::Key << "measurement_noise_scale" << YAML::Value
+      << exact_text(b.measurement_noise_scale);
+    e << YAML::Key << "process_noise" << YAML::Value << exact_text(b.process_noise) << YAML::EndMap;
+  }
+  e << YAML::EndMap;
+  std::ofstream f(path, std::ios::trunc);
+  std::istringstream lines(comment);
+  for (std::string line; std::getline(lines, line);)
+    f << "# " << line << "\n";
+  f << e.c_str() << "\n";
+  if (!f) throw ConfigError(path.string() + ": cannot write");
 }
 
 void check_columns(const Config& config, const CsvTable& table) {

@@ -212,6 +212,22 @@ std::vector<const Demo*> Dataset::demos_of(const std::string& label) const {
   return out;
 }
 
+Dataset subset(const Dataset& data, const std::vector<const Demo*>& demos) {
+  Dataset out;
+  out.root = data.root;
+  out.classes = data.classes;
+  std::vector<const Demo*> sorted = demos;
+  auto rank = [&](const Demo* d) {
+    return std::find(data.classes.begin(), data.classes.end(), d->label) - data.classes.begin();
+  };
+  std::sort(sorted.begin(), sorted.end(), [&](const Demo* a, const Demo* b) {
+    return rank(a) != rank(b) ? rank(a) < rank(b) : a->path < b->path;
+  });
+  for (const auto* d : sorted)
+    out.demos.push_back(*d);
+  return out;
+}
+
 Dataset read_dataset(const std::filesystem::path& root, const ColumnSpec& spec,
                      bool include_switching) {
   if (!std::filesystem::is_directory(root)) {

@@ -20,6 +20,7 @@
 #include "bbip/host/promp.hpp"
 #include "bbip/host/replay.hpp"
 #include "bbip/host/train.hpp"
+#include "bbip/host/tune.hpp"
 #include "bbip/host/urdf_model.hpp"
 
 namespace bbip::host {
@@ -478,6 +479,15 @@ int run_eval(const EvalOptions& opt) {
   }
   train_models(ev, t0);
   select_demos(ev);
+  if (opt.tune) {
+    // Cross-validation over the training demos only (never the test demos), then both models
+    // again with what it chose, on the same split.
+    std::printf("  tuning B-BIP and BIP on the %zu training demos\n", ev.training.size());
+    const TuneResult tuned = tune_and_write(subset(ev.data, ev.training), ev.cfg, TuneOptions{},
+                                            opt.out / "tuned.yaml", "the training demos");
+    ev.cfg = tuned_config(ev.cfg, tuned);
+    train_models(ev, t0);
+  }
   ev.bbip_probs.resize(ev.tests.size());
   for (const auto& m : ev.methods) {
     if (m == "ProMP") {

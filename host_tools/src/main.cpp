@@ -24,6 +24,7 @@
 #include "bbip/host/replay.hpp"
 #include "bbip/host/synth.hpp"
 #include "bbip/host/train.hpp"
+#include "bbip/host/tune.hpp"
 #include "bbip/host/urdf_model.hpp"
 
 namespace {
@@ -358,6 +359,39 @@ CLI::App* add_train(CLI::App& app, TrainArgs& a) {
   return t;
 }
 
+struct TuneArgs {
+  std::string data, config, out;
+  TuneOptions options;
+  bool no_bip = false;
+};
+
+CLI::App* add_tune(CLI::App& app, TuneArgs& a) {
+  auto* t = app.add_subcommand(
+      "tune", "choose the basis and noise settings of B-BIP and BIP by cross-validation");
+  t->add_option("--data", a.data, "dataset directory (its class demos; switching demos unused)")
+      ->required();
+  t->add_option("--config", a.config, "the config to start from (default: hug_default)");
+  t->add_option("--out", a.out, "the tuned config to write (the table goes beside it, .md)")
+      ->required();
+  t->add_option("--folds", a.options.folds, "folds (fewer when there are fewer people)")
+      ->capture_default_str()
+      ->check(CLI::Range(2, 20));
+  t->add_option("--seed", a.options.seed, "seed of the demo folds and the filter's noise")
+      ->capture_default_str();
+  t->add_flag("--no-bip", a.no_bip, "tune B-BIP only");
+  return t;
+}
+
+int run_tune(TuneArgs a) {
+  const Config cfg =
+      load_config(a.config.empty() ? default_config_path() : std::filesystem::path(a.config));
+  std::printf("bbip tune: reading %s (config %s)\n", a.data.c_str(), cfg.path.c_str());
+  const Dataset ds = read_dataset(a.data, cfg.columns, false);
+  a.options.bip = !a.no_bip;
+  tune_and_write(ds, cfg, a.options, a.out, a.data);
+  return 0;
+}
+
 struct CodegenArgs {
   std::string blob, out, name = "model";
 };
@@ -411,6 +445,9 @@ CLI::App* add_eval(CLI::App& app, EvalArgs& a) {
                    "noise seed of the firmware filters (B-BIP, B-BIP-paper, BIP)")
       ->capture_default_str();
   ev_cmd->add_flag("--no-figures", a.no_figures, "skip the figures");
+  ev_cmd->add_flag("--tune", ev.tune,
+                   "choose B-BIP's and BIP's basis and noise settings first by cross-validation "
+                   "over the training demos (bbip tune; <out>/tuned.yaml)");
   return ev_cmd;
 }
 
@@ -427,6 +464,8 @@ int main(int argc, char** argv) {
   d->add_option("--config", data_config, "model config (default: hug_default)");
   TrainArgs train;
   auto* t = add_train(app, train);
+  TuneArgs tn;
+  auto* tn_cmd = add_tune(app, tn);
   std::string inspect_path;
   auto* in = app.add_subcommand("inspect", "print and verify a model blob (exit 1 if bad)");
   in->add_option("blob", inspect_path, "model blob")->required();
@@ -445,6 +484,7 @@ int main(int argc, char** argv) {
     }
     if (*d) return run_data(data_dir, data_config);
     if (*t) return run_train(train.data, train.config, train.out, train.single_class);
+    if (*tn_cmd) return run_tune(tn);
     if (*in) return run_inspect(inspect_path);
     if (*cg_cmd) return run_codegen(cg.blob, cg.out, cg.name);
     if (*r) return run_replay(rp);

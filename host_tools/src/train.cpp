@@ -313,7 +313,7 @@ void fit_class_lda(const Members& mem, TrainedModel& m, Eigen::Index Do) {
 TrainedModel train(const Dataset& data, const Config& config, const TrainOptions& options,
                    TrainReport* report) {
   const auto start = std::chrono::steady_clock::now();
-  const TrainSettings& ts = config.train;
+  const TrainSettings& ts = config.settings(options.single_class);
   TrainReport rep;
   rep.demos_read = data.demos.size();
   const Eigen::Index Do = static_cast<Eigen::Index>(config.columns.observed.size());

@@ -89,4 +89,33 @@ TEST(Config, UnitsAreRead) {
                ConfigError);
 }
 
+TEST(Config, WrittenConfigReadsBack) {
+  // write_config (bbip tune's output) reads back to the same values, single_class included;
+  // without that section BIP trains with B-BIP's settings.
+  const bbip::test::ScratchDir dir("config_written");
+  Config cfg = load_config(bbip::host::default_config_path());
+  EXPECT_FALSE(cfg.single_class_train.has_value());
+  EXPECT_EQ(&cfg.settings(true), &cfg.train);
+  cfg.train.basis_count = 7;
+  cfg.train.process_noise = 1.0 / 3.0 * 1e-7;
+  TrainSettings bip = cfg.train;
+  bip.basis_count = 11;
+  bip.basis_width = 0.006;
+  bip.measurement_noise_scale = 30.0;
+  cfg.single_class_train = bip;
+  const auto path = dir.path() / "tuned.yaml";
+  bbip::host::write_config(cfg, path, "written by a test\nsecond line");
+  const Config back = load_config(path);
+  expect_same(back.train, cfg.train);
+  ASSERT_TRUE(back.single_class_train.has_value());
+  expect_same(*back.single_class_train, bip);
+  EXPECT_EQ(back.columns.observed, cfg.columns.observed);
+  EXPECT_EQ(back.columns.controlled, cfg.columns.controlled);
+  EXPECT_EQ(back.units.observed, "m");
+  EXPECT_EQ(back.units.controlled, "rad");
+  EXPECT_EQ(back.robot.urdf, cfg.robot.urdf);
+  EXPECT_EQ(back.robot.chains, cfg.robot.chains);
+  EXPECT_TRUE(back.defaulted.empty());
+}
+
 }  // namespace

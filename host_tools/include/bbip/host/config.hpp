@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -51,8 +52,16 @@ struct Config {
   Units units;
   RobotConfig robot;
   TrainSettings train;
+  // Section `single_class` (optional; `bbip tune` writes it): the basis and noise settings of the
+  // single-class baseline (BIP, `bbip train --single-class`) where they differ from B-BIP's.
+  std::optional<TrainSettings> single_class_train;
   // The optional keys the file left out, each as "section.key value" (the default it gets).
   std::vector<std::string> defaulted;
+
+  // The settings a model trains with: the single-class ones for BIP when the file has them.
+  const TrainSettings& settings(bool single_class) const {
+    return single_class && single_class_train ? *single_class_train : train;
+  }
 };
 
 // Throws ConfigError ("<file>: <what>") on unreadable YAML, unknown top-level keys, missing or
@@ -62,6 +71,11 @@ struct Config {
 Config load_config(const std::filesystem::path& path);
 
 std::filesystem::path default_config_path();  // host_tools/config/hug_default.yaml
+
+// Writes `config` as a config file that load_config reads back to the same values (the robot's
+// URDF as an absolute path), with `comment` as its first lines.
+void write_config(const Config& config, const std::filesystem::path& path,
+                  const std::string& comment);
 
 // Checks that every configured column exists in `table`; DataError (header line) otherwise.
 void check_columns(const Config& config, const CsvTable& table);

@@ -86,6 +86,11 @@ struct Dataset {
   std::vector<const Demo*> demos_of(const std::string& label) const;
 };
 
+// A dataset of some of `data`'s class demos (copied; grouped by class, files sorted), with its
+// root and classes and no switching demos: a fold of a cross-validation, the training demos of an
+// evaluation.
+Dataset subset(const Dataset& data, const std::vector<const Demo*>& demos);
+
 // Reads a dataset directory. Every class folder must hold at least one CSV; files are read in
 // sorted order so results are deterministic.
 Dataset read_dataset(const std::filesystem::path& root, const ColumnSpec& spec,

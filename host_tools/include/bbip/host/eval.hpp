@@ -18,6 +18,7 @@ struct EvalOptions {
   std::uint64_t seed = 1;         // the LSTM's training seed
   std::uint64_t filter_seed = 1;  // the firmware filters' noise seed (B-BIP, B-BIP-paper, BIP)
   bool figures = true;
+  bool tune = false;  // bbip tune over the training demos first; B-BIP and BIP train with it
 };
 
 // Runs the evaluation; writes <out>/per_demo.csv, the traces, results.json, results.md and the
