@@ -127,14 +127,18 @@ Config load_config(const std::filesystem::path& path) {
                         std::to_string(lo) + ", " + std::to_string(hi) + "]");
     }
   };
+  auto basis_count = [&](const YAML::Node& n, const char* sec_name, const char* key, int& into) {
+    double v = into;
+    number(n, sec_name, key, v, 1, 64);
+    into = static_cast<int>(v);
+    if (v != static_cast<double>(into)) {
+      throw ConfigError(file + ": '" + sec_name + "." + key + "' must be an integer");
+    }
+  };
   TrainSettings& ts = cfg.train;
   double tmp = 0;
   const YAML::Node basis = section("basis", {"count", "width", "ridge"});
-  tmp = ts.basis_count;
-  number(basis, "basis", "count", tmp, 1, 64);
-  ts.basis_count = static_cast<int>(tmp);
-  if (tmp != static_cast<double>(ts.basis_count))
-    throw ConfigError(file + ": 'basis.count' must be an integer");
+  basis_count(basis, "basis", "count", ts.basis_count);
   number(basis, "basis", "width", ts.basis_width, 1e-6, 10.0);
   number(basis, "basis", "ridge", ts.ridge, 0.0, 1e3);
   const YAML::Node filter = section("filter", {"phase_prior_variance", "process_noise",
@@ -161,11 +165,7 @@ Config load_config(const std::filesystem::path& path) {
     TrainSettings bip = ts;
     std::vector<std::string> ignored;
     std::swap(ignored, cfg.defaulted);  // a key left out here is B-BIP's value, not a default
-    tmp = bip.basis_count;
-    number(sc, "single_class", "basis_count", tmp, 1, 64);
-    bip.basis_count = static_cast<int>(tmp);
-    if (tmp != static_cast<double>(bip.basis_count))
-      throw ConfigError(file + ": 'single_class.basis_count' must be an integer");
+    basis_count(sc, "single_class", "basis_count", bip.basis_count);
     number(sc, "single_class", "basis_width", bip.basis_width, 1e-6, 10.0);
     number(sc, "single_class", "measurement_noise_scale", bip.measurement_noise_scale, 1e-6, 1e6);
     number(sc, "single_class", "process_noise", bip.process_noise, 0.0, 1.0);
