@@ -187,8 +187,11 @@ TrainSettings search(const Dataset& data, const Folds& f, const Config& config, 
     TuneTrial t{method, parameter, value,
                 mse,    false,     std::chrono::duration<double>(Clock::now() - t0).count()};
     if (o.progress) {
-      o.progress("  " + method + " " + parameter + " " + number(value) + ": CV MSE " + number(mse) +
-                 " (" + number(t.seconds) + " s)");
+      const std::string what = t.parameter == "start"
+                                   ? std::string("the config's values")
+                                   : std::string(parameter) + " " + number(value);
+      o.progress("  " + method + " " + what + ": CV MSE " + number(mse) + " (" + number(t.seconds) +
+                 " s)");
     }
     res.trials.push_back(t);
     return res.trials.size() - 1;
