@@ -116,6 +116,7 @@ double cv_mse(const Dataset& data, const Folds& f, const Config& base, const Tra
   };
   // The folds in parallel; summed in fold order, so the result does not depend on timing.
   std::vector<std::future<double>> parts;
+  parts.reserve(static_cast<std::size_t>(f.k));
   for (int k = 0; k < f.k; ++k)
     parts.push_back(std::async(std::launch::async, one_fold, k));
   double sum = 0.0;
@@ -284,7 +285,7 @@ TuneResult tune_and_write(const Dataset& data, const Config& config, TuneOptions
     std::printf("%s\n", line.c_str());
     std::fflush(stdout);
   };
-  const TuneResult r = tune(data, config, options);
+  TuneResult r = tune(data, config, options);
   const std::string table = tune_table(r);
   std::printf("\n%s\n", table.c_str());
   const std::string chosen = summary("B-BIP", r.bbip, r.bbip_cv_mse) + "\n" +
