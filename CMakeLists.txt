@@ -30,6 +30,8 @@ endif()
 include(cmake/BbipCompileOptions.cmake)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+# libccd (Debian libccd-dev, double precision): the safety gate's capsule checks (GJK).
+find_package(ccd 2.0 REQUIRED CONFIG)
 
 add_subdirectory(model_blob)
 add_subdirectory(codegen)

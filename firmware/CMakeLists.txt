@@ -3,7 +3,7 @@
 # firmware/ builds with bbip_firmware_flags (no exceptions, no RTTI) when compiled into an image.
 add_library(bbip_firmware INTERFACE)
 target_include_directories(bbip_firmware INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(bbip_firmware INTERFACE Eigen3::Eigen bbip_fp_policy bbip_blob_verify)
+target_link_libraries(bbip_firmware INTERFACE Eigen3::Eigen ccd bbip_fp_policy bbip_blob_verify)
 
 # The default firmware filter: the default model's filter compiled with the firmware flags.
 if(TARGET bbip_model_hug_default)

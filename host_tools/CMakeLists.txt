@@ -7,7 +7,6 @@ find_package(urdfdom REQUIRED)
 add_library(bbip_host STATIC
   src/config.cpp
   src/dataset.cpp
-  src/geometry.cpp
   src/model.cpp
   src/outliers.cpp
   src/synth.cpp

@@ -64,6 +64,8 @@ function(bbip_add_gtest name)
 endfunction()
 
 bbip_add_gtest(kinematics_test LABELS kinematics SOURCES firmware/kinematics_test.cpp)
+# Issue 21 (the safety gate): the capsule checks, libccd against the closed form.
+bbip_add_gtest(collision_test LABELS safety SOURCES firmware/collision_test.cpp)
 target_include_directories(kinematics_test SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(kinematics_test PRIVATE ${orocos_kdl_LIBRARIES})
 bbip_add_gtest(dataset_test LABELS dataset SOURCES host_tools/dataset_test.cpp)

@@ -7,8 +7,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "bbip/fw/collision.hpp"
 #include "bbip/host/dataset.hpp"
-#include "bbip/host/geometry.hpp"
 #include "bbip/host/random.hpp"
 
 namespace bbip::host {
@@ -407,7 +407,8 @@ struct HugSimulator::Impl {
         for (const auto& cr : sim.right_caps_) {
           V3 a2, b2;
           fw::capsule_in_root(fr, cr, a2, b2);
-          min_clear = std::min(min_clear, capsule_clearance(a1, b1, cl.radius, a2, b2, cr.radius));
+          min_clear =
+              std::min(min_clear, fw::capsule_clearance(a1, b1, cl.radius, a2, b2, cr.radius));
         }
       }
       if (i > 0) {

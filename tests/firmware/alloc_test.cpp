@@ -12,6 +12,7 @@
 #include <memory>
 #include <new>
 
+#include "bbip/fw/collision.hpp"
 #include "bbip/fw/controller.hpp"
 #include "bbip/model/hug_default/model_dims.hpp"
 
@@ -236,6 +237,26 @@ TEST(NoHeap, TenThousandTicksAfterInitAllocateNothing) {
   EXPECT_EQ(g_filter.counters().ticks, 10000u);
   EXPECT_GT(g_filter.counters().predict_only, 0u);
   EXPECT_GT(g_filter.counters().rejected_non_finite, 0u);
+}
+
+TEST(NoHeap, CapsuleChecksAllocateNothing) {
+  // The safety gate's libccd path (ccdGJKIntersect through fw::check_capsules): libccd is a shared
+  // library, so its calls to malloc reach the counting replacement above too.
+  const bbip::fw::PlacedCapsule a{{0, 0, 0}, {1, 0, 0}, 0.03};
+  const bbip::fw::PlacedCapsule near{{0.5, -1, 0.05}, {0.5, 1, 0.05}, 0.03};
+  const bbip::fw::PlacedCapsule far{{0, 0.2, 0}, {1, 0.2, 0}, 0.03};
+  int collisions = 0;
+  g_allocations = 0;
+  g_counting = true;
+  for (int i = 0; i < 1000; ++i) {
+    collisions +=
+        bbip::fw::check_capsules(a, near, 0.02, 64) == bbip::fw::PairCheck::kCollision ? 1 : 0;
+    collisions +=
+        bbip::fw::check_capsules(a, far, 0.02, 64) == bbip::fw::PairCheck::kCollision ? 1 : 0;
+  }
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0) << "heap allocations in 2000 capsule checks";
+  EXPECT_EQ(collisions, 1000);
 }
 
 }  // namespace

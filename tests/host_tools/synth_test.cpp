@@ -9,8 +9,8 @@
 
 #include "../tools/scratch_dir.hpp"
 #include "../tools/synth_truth.hpp"
+#include "bbip/fw/collision.hpp"
 #include "bbip/host/dataset.hpp"
-#include "bbip/host/geometry.hpp"
 #include "bbip/host/synth.hpp"
 #include "bbip/host/urdf_model.hpp"
 
@@ -154,7 +154,7 @@ TEST(Synth, WithinJointLimitsAndArmsApart) {
             bbip::fw::capsule_in_root(fl, a, a1, b1);
             bbip::fw::capsule_in_root(fr, b, a2, b2);
             min_clear = std::min(min_clear,
-                                 bbip::host::capsule_clearance(a1, b1, a.radius, a2, b2, b.radius));
+                                 bbip::fw::capsule_clearance(a1, b1, a.radius, a2, b2, b.radius));
           }
         }
       }
