@@ -133,7 +133,7 @@ inline PairCheck check_capsules(const PlacedCapsule& p, const PlacedCapsule& q, 
   const int hit = ccdGJKIntersect(&gp, &gq, &ccd);
   if (iterations != nullptr) *iterations = calls_p;
   if (hit != 0) return PairCheck::kCollision;
-  if (calls_p >= max_iterations + 1) return PairCheck::kNotConverged;
+  if (std::uint64_t{calls_p} >= std::uint64_t{max_iterations} + 1) return PairCheck::kNotConverged;
   return PairCheck::kClear;
 }
 
