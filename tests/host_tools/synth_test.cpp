@@ -101,6 +101,38 @@ TEST(Synth, DemoDoesNotDependOnDatasetSize) {
   EXPECT_LT((t.values - g1.table).cwiseAbs().maxCoeff(), 5e-7);  // 6 decimals in the file
 }
 
+TEST(Synth, HeldOutPeopleDrawFromTheirOwnModel) {
+  // The held-out population (docs/dataset.md): other streams, so other people, and draws inside
+  // its own ranges: reaction lags U(0.25, 0.50) s +- N(0, 0.05), heights U(1.45, 2.00) m,
+  // durations U(2, 6.5) s.
+  bbip::host::HugSimulator home(robot());
+  bbip::host::HugSimulator heldout(robot(), 120.0, bbip::host::Population::kHeldOut);
+  double lag_sum = 0.0;
+  int n = 0;
+  for (int p = 0; p < 6; ++p) {
+    for (int d = 0; d < 3; ++d) {
+      const auto a = home.generate(1, "demo", p, d, 0, 0, false, 0.0);
+      const auto b = heldout.generate(1, "demo", p, d, 0, 0, false, 0.0);
+      EXPECT_NE(a.truth.height_m, b.truth.height_m);
+      EXPECT_GE(b.truth.height_m, 1.45);
+      EXPECT_LE(b.truth.height_m, 2.00);
+      EXPECT_GE(b.truth.duration_s, 2.0);
+      EXPECT_LE(b.truth.duration_s, 6.5);
+      EXPECT_GT(b.truth.lag_s, 0.25 - 4 * 0.05);
+      EXPECT_LT(b.truth.lag_s, 0.50 + 4 * 0.05);
+      EXPECT_LE(b.truth.max_speed_ratio, 1.0);
+      EXPECT_GE(b.truth.min_arm_clearance_m, 0.02);
+      lag_sum += b.truth.lag_s;
+      ++n;
+      // Deterministic like the home model.
+      const auto again = heldout.generate(1, "demo", p, d, 0, 0, false, 0.0);
+      EXPECT_EQ(again.table, b.table);
+    }
+  }
+  // Home lags average about 0.2 s; these people react later.
+  EXPECT_GT(lag_sum / n, 0.3);
+}
+
 TEST(Synth, ShapesAndTiming) {
   const auto ds = bbip::host::read_dataset(small_dataset(), default_columns());
   EXPECT_EQ(ds.classes, (std::vector<std::string>{"left_high", "middle", "right_high"}));
