@@ -9,6 +9,7 @@
 #include <limits>
 #include <map>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 
 #include "bbip/host/model.hpp"
@@ -290,8 +291,9 @@ TuneResult tune_and_write(const Dataset& data, const Config& config, TuneOptions
   std::printf("\n%s\n", table.c_str());
   const std::string chosen = summary("B-BIP", r.bbip, r.bbip_cv_mse) + "\n" +
                              (options.bip ? summary("BIP", r.bip, r.bip_cv_mse) + "\n" : "");
-  std::printf("  %s\n", summary("B-BIP", r.bbip, r.bbip_cv_mse).c_str());
-  if (options.bip) std::printf("  %s\n", summary("BIP", r.bip, r.bip_cv_mse).c_str());
+  std::istringstream lines(chosen);
+  for (std::string line; std::getline(lines, line);)
+    std::printf("  %s\n", line.c_str());
   write_config(tuned_config(config, r), out,
                "bbip tune over " + source + ": " + r.folds + ", " + std::to_string(r.demos) +
                    " demos (docs/tuning.md, \"bbip tune\")\n" + chosen);
