@@ -64,6 +64,11 @@ constexpr Known kKnown[] = {
     {tag::kMetadata, ElementType::kStrings, false, false},
     {tag::kEvidenceNoise, ElementType::kFloat32, false, false},
     {tag::kTickRate, ElementType::kFloat32, false, false},
+    {tag::kRobotJoints, ElementType::kFloat32, false, false},
+    {tag::kCapsules, ElementType::kFloat32, false, false},
+    {tag::kCollisionPairs, ElementType::kUint32, false, false},
+    {tag::kSafetyParams, ElementType::kFloat32, false, false},
+    {tag::kKeepout, ElementType::kUint32, false, false},
 };
 
 // Index in kKnown of a known tag (callers pass only tags from the table).
@@ -385,6 +390,37 @@ Status check_shapes(const std::uint8_t* data, const Dims& d, const Located& l, M
   if (l.has(tag::kTickRate) && !l.shape(tag::kTickRate, 1, 1)) {
     return fail(Status::kInconsistentDims, diag, tag::kTickRate);
   }
+  {
+    // The safety model: ROBO, CAPS, CPAI and SAFE together or not at all; KEEP only with them.
+    const std::uint32_t parts[] = {tag::kRobotJoints, tag::kCapsules, tag::kCollisionPairs,
+                                   tag::kSafetyParams};
+    bool any = l.has(tag::kKeepout);
+    for (const std::uint32_t p : parts)
+      any = any || l.has(p);
+    if (any) {
+      for (const std::uint32_t p : parts) {
+        if (!l.has(p)) return fail(Status::kMissingSection, diag, p);
+      }
+      const Entry& caps = l.entry(tag::kCapsules);
+      const Entry& pairs = l.entry(tag::kCollisionPairs);
+      if (d.controlled == 0 || !l.shape(tag::kRobotJoints, d.controlled, safety::kJointColumns)) {
+        return fail(Status::kInconsistentDims, diag, tag::kRobotJoints);
+      }
+      if (caps.rows == 0 || caps.rows > safety::kMaxCapsules ||
+          caps.cols != static_cast<std::uint32_t>(safety::kCapsuleColumns)) {
+        return fail(Status::kInconsistentDims, diag, tag::kCapsules);
+      }
+      if (pairs.rows > safety::kMaxPairs || pairs.cols != 2) {
+        return fail(Status::kInconsistentDims, diag, tag::kCollisionPairs);
+      }
+      if (!l.shape(tag::kSafetyParams, 1, safety::kParamColumns)) {
+        return fail(Status::kInconsistentDims, diag, tag::kSafetyParams);
+      }
+      if (l.has(tag::kKeepout) && !l.shape(tag::kKeepout, 1, 3)) {
+        return fail(Status::kInconsistentDims, diag, tag::kKeepout);
+      }
+    }
+  }
   const Entry& ne = l.entry(tag::kNames);
   if (ne.rows != nclasses + d.dofs() || !valid_strings(data + ne.offset, ne.size, ne.rows)) {
     return fail(Status::kInvalidValue, diag, tag::kNames);
@@ -451,9 +487,99 @@ Status check_finite_and_view(const Table& t, const Located& l, ModelView* v, Dia
   v->lda_intercept = view(tag::kLdaIntercept);
   if (l.has(tag::kEvidenceNoise)) v->evidence_noise = view(tag::kEvidenceNoise);
   if (l.has(tag::kTickRate)) v->tick_rate_hz = view(tag::kTickRate)[0];
+  if (l.has(tag::kRobotJoints)) {
+    auto view_u32 = [&](std::uint32_t tg) {
+      const Entry& e = l.entry(tg);
+      return ArrayView<std::uint32_t>(t.data + e.offset, e.rows, e.cols);
+    };
+    v->robot_joints = view(tag::kRobotJoints);
+    v->capsules = view(tag::kCapsules);
+    v->collision_pairs = view_u32(tag::kCollisionPairs);
+    v->safety_params = view(tag::kSafetyParams);
+    if (l.has(tag::kKeepout)) v->keepout_dofs = view_u32(tag::kKeepout);
+  }
   for (std::uint32_t c = 0; c < v->dims.classes; ++c) {
     const Entry& e = l.ensemble[c];
     v->ensemble[c] = ArrayView<float>(t.data + e.offset, e.rows, e.cols);
+  }
+  return Status::kOk;
+}
+
+bool is_integer(float v, float lo, float hi) {
+  return v >= lo && v <= hi && static_cast<float>(static_cast<int>(v)) == v;
+}
+float absf(float v) {
+  return v < 0.0f ? -v : v;
+}
+
+// The safety model holds together: chains in order, rotations orthonormal and axes unit (to 1e-4),
+// limits ordered and positive, capsules on links that exist, pairs that name two capsules.
+Status check_safety(const ModelView& v, Diagnostic* diag) {
+  if (!v.has_safety()) return Status::kOk;
+  const ArrayView<float>& J = v.robot_joints;
+  std::uint32_t joints_in[safety::kMaxChains] = {};
+  std::uint32_t chains = 0;
+  for (std::uint32_t r = 0; r < J.rows(); ++r) {
+    const float c = J(r, safety::kJointChain);
+    const auto want = static_cast<float>(chains);  // this row's chain: the same or the next
+    if (!(c == want - 1.0f || c == want) || !is_integer(c, 0.0f, safety::kMaxChains - 1.0f)) {
+      return fail(Status::kInvalidValue, diag, tag::kRobotJoints, r);
+    }
+    if (c == want) ++chains;
+    ++joints_in[chains - 1];
+    float err = 0.0f;
+    for (int i = 0; i < 3; ++i) {
+      for (int k = 0; k < 3; ++k) {
+        float dot = 0.0f;
+        for (int m = 0; m < 3; ++m)
+          dot += J(r, static_cast<std::uint32_t>(safety::kJointRotation + 3 * m + i)) *
+                 J(r, static_cast<std::uint32_t>(safety::kJointRotation + 3 * m + k));
+        const float e = absf(dot - (i == k ? 1.0f : 0.0f));
+        err = e > err ? e : err;
+      }
+    }
+    float n2 = 0.0f;
+    for (int i = 0; i < 3; ++i)
+      n2 += J(r, static_cast<std::uint32_t>(safety::kJointAxis + i)) *
+            J(r, static_cast<std::uint32_t>(safety::kJointAxis + i));
+    if (err > 1e-4f || absf(n2 - 1.0f) > 2e-4f ||
+        !(J(r, safety::kJointLower) <= J(r, safety::kJointUpper)) ||
+        !(J(r, safety::kJointVelocity) > 0.0f) || !(J(r, safety::kJointAcceleration) > 0.0f)) {
+      return fail(Status::kInvalidValue, diag, tag::kRobotJoints, r);
+    }
+  }
+  const ArrayView<float>& C = v.capsules;
+  for (std::uint32_t r = 0; r < C.rows(); ++r) {
+    const float c = C(r, safety::kCapsuleChain);
+    const float link = C(r, safety::kCapsuleLink);
+    const bool chain_ok = is_integer(c, 0.0f, static_cast<float>(chains) - 1.0f);
+    const bool link_ok =
+        chain_ok && is_integer(link, 0.0f, static_cast<float>(joints_in[static_cast<int>(c)])) &&
+        (link > 0.0f || c == 0.0f);
+    if (!link_ok || !(C(r, safety::kCapsuleRadius) >= 0.0f)) {
+      return fail(Status::kInvalidValue, diag, tag::kCapsules, r);
+    }
+  }
+  const ArrayView<float>& P = v.safety_params;
+  if (!(P[safety::kMargin] >= 0.0f && P[safety::kMargin] < 1.0f) ||
+      !(P[safety::kKeepoutRadius] >= 0.0f && P[safety::kKeepoutRadius] < 10.0f) ||
+      !is_integer(P[safety::kGjkIterations], 1.0f, static_cast<float>(safety::kMaxGjkIterations))) {
+    return fail(Status::kInvalidValue, diag, tag::kSafetyParams);
+  }
+  const bool keepout = !v.keepout_dofs.empty();
+  if (keepout) {
+    const ArrayView<std::uint32_t>& K = v.keepout_dofs;
+    if (K[0] >= v.dims.observed || K[1] >= v.dims.observed || K[2] >= v.dims.observed ||
+        K[0] == K[1] || K[1] == K[2] || K[0] == K[2]) {
+      return fail(Status::kInvalidValue, diag, tag::kKeepout);
+    }
+  }
+  const ArrayView<std::uint32_t>& pairs = v.collision_pairs;
+  const std::uint32_t last = C.rows() - (keepout ? 0u : 1u);  // the largest index a pair may name
+  for (std::uint32_t r = 0; r < pairs.rows(); ++r) {
+    if (!(pairs(r, 0) < pairs(r, 1)) || pairs(r, 1) > last) {
+      return fail(Status::kInvalidValue, diag, tag::kCollisionPairs, r);
+    }
   }
   return Status::kOk;
 }
@@ -501,7 +627,7 @@ Status check_values(const ModelView& v, float* workspace, std::size_t workspace_
       q00 * q11 - q01 * q10 < -1e-6f * (q00 * q11 + q01 * q10)) {
     return fail(Status::kNoiseNotPositiveDefinite, diag, tag::kProcessNoise);
   }
-  return Status::kOk;
+  return check_safety(v, diag);
 }
 
 }  // namespace

@@ -132,7 +132,7 @@ TEST(Blob, RoundTrip) {
   EXPECT_NEAR(back.basis_width, 0.012, 1e-9);
   EXPECT_LT((back.lda.projection - m.lda.projection).cwiseAbs().maxCoeff(), 1e-7);
   EXPECT_LT((back.measurement_noise - m.measurement_noise).cwiseAbs().maxCoeff(), 1e-12);
-  EXPECT_EQ(v.minor, 2);
+  EXPECT_EQ(v.minor, 3);
   EXPECT_EQ(v.tick_rate_hz, 120.0f);
   EXPECT_EQ(back.tick_rate_hz, 120.0);
   ASSERT_FALSE(v.evidence_noise.empty());

@@ -16,7 +16,7 @@ static_assert(std::endian::native == std::endian::little,
 
 inline constexpr std::uint8_t kMagic[8] = {'B', 'B', 'I', 'P', 'M', 'D', 'L', 0};
 inline constexpr std::uint16_t kVersionMajor = 1;  // incompatible layout changes
-inline constexpr std::uint16_t kVersionMinor = 2;  // compatible additions (new optional sections)
+inline constexpr std::uint16_t kVersionMinor = 3;  // compatible additions (new optional sections)
 inline constexpr std::uint32_t kHeaderSize = 64;
 inline constexpr std::uint32_t kSectionEntrySize = 32;
 inline constexpr std::uint32_t kAlignment = 16;  // every section's offset
@@ -58,10 +58,50 @@ inline constexpr std::uint32_t kMetadata = fourcc('M', 'E', 'T', 'A');  // strin
 inline constexpr std::uint32_t kEvidenceNoise = fourcc('E', 'N', 'O', 'I');
 // Since 1.2 (optional): the tick rate in Hz the phase velocities are per tick of, f32 1 x 1.
 inline constexpr std::uint32_t kTickRate = fourcc('T', 'I', 'C', 'K');
-// Reserved for the safety gate (a later minor version): robot chains and capsules.
-inline constexpr std::uint32_t kRobotChains = fourcc('R', 'O', 'B', 'O');
-inline constexpr std::uint32_t kCapsules = fourcc('C', 'A', 'P', 'S');
+// Since 1.3 (optional, all four or none; KEEP optional with them): the safety model of the gate
+// (firmware/include/bbip/fw/safety_gate.hpp), layouts in namespace safety below.
+inline constexpr std::uint32_t kRobotJoints = fourcc('R', 'O', 'B', 'O');     // f32 Dc x 20
+inline constexpr std::uint32_t kCapsules = fourcc('C', 'A', 'P', 'S');        // f32 N x 9
+inline constexpr std::uint32_t kCollisionPairs = fourcc('C', 'P', 'A', 'I');  // u32 P x 2
+inline constexpr std::uint32_t kSafetyParams = fourcc('S', 'A', 'F', 'E');    // f32 1 x 3
+inline constexpr std::uint32_t kKeepout = fourcc('K', 'E', 'E', 'P');         // u32 1 x 3
 }  // namespace tag
+
+// The columns of the safety sections (format 1.3).
+namespace safety {
+// ROBO: one row per controlled DoF, in the model's order; each a revolute joint. The joints of a
+// chain are consecutive rows, in chain order from its root; every chain hangs off one common
+// root frame (the robot's base, the frame of the observations). Link frame k + 1 of a chain =
+// link frame k * [R | p] * Rot(axis, q), link frame 0 = the root.
+inline constexpr int kJointChain = 0;      // chain index: 0 for the first row, then +0 or +1
+inline constexpr int kJointRotation = 1;   // 9: R, row-major
+inline constexpr int kJointPosition = 10;  // 3: p (m)
+inline constexpr int kJointAxis = 13;      // 3: unit axis in the joint frame
+inline constexpr int kJointLower = 16;     // position limits (rad)
+inline constexpr int kJointUpper = 17;
+inline constexpr int kJointVelocity = 18;      // |velocity| limit (rad/s)
+inline constexpr int kJointAcceleration = 19;  // |acceleration| limit (rad/s^2)
+inline constexpr int kJointColumns = 20;
+// CAPS: one row per capsule, its segment end points in its link's frame.
+inline constexpr int kCapsuleChain = 0;  // 0 when link is 0 (the common root)
+inline constexpr int kCapsuleLink =
+    1;                               // 0 = the root, k = the child link of the chain's k-th joint
+inline constexpr int kCapsuleA = 2;  // 3
+inline constexpr int kCapsuleB = 5;  // 3
+inline constexpr int kCapsuleRadius = 8;
+inline constexpr int kCapsuleColumns = 9;
+// CPAI: the pairs the gate checks, [i, j] with i < j <= N; j == N is the keep-out sphere (KEEP).
+// SAFE:
+inline constexpr int kMargin = 0;         // clearance every checked pair keeps (m)
+inline constexpr int kKeepoutRadius = 1;  // the keep-out sphere around the person's head (m)
+inline constexpr int kGjkIterations = 2;  // libccd's iteration bound per pair (an integer)
+inline constexpr int kParamColumns = 3;
+// KEEP: the observed DoFs (indices) that are the keep-out sphere's centre x, y, z.
+inline constexpr std::uint32_t kMaxChains = 4;
+inline constexpr std::uint32_t kMaxCapsules = 64;
+inline constexpr std::uint32_t kMaxPairs = 1024;
+inline constexpr std::uint32_t kMaxGjkIterations = 1000;
+}  // namespace safety
 
 // The tick rate of a blob without TICK (formats 1.0 and 1.1 were trained for 120 Hz).
 inline constexpr float kDefaultTickRateHz = 120.0f;

@@ -41,7 +41,8 @@ enum class Status : std::uint8_t {
   kInconsistentDims,          // a section's shape disagrees with the dimensions
   kDimensionMismatch,         // the model's dimensions differ from what the caller expects
   kNonFiniteValue,            // NaN or Inf in a float section
-  kInvalidValue,              // a negative variance, a non-positive basis width, bad strings
+  kInvalidValue,              // a negative variance, a non-positive basis width, bad strings,
+                              // a safety model that does not hold together
   kPriorsNotNormalised,       // class priors negative or not summing to 1
   kNoiseNotPositiveDefinite,  // R not symmetric positive definite, or Q not symmetric PSD
   kWorkspaceTooSmall,         // the caller's workspace cannot hold the R check
@@ -147,6 +148,14 @@ struct ModelView {
   ArrayView<float> evidence_noise;
   // Since format 1.2 (TICK): the rate the model ticks at, Hz; kDefaultTickRateHz when absent.
   float tick_rate_hz = kDefaultTickRateHz;
+  // Since format 1.3, optional (empty() when absent): the safety model (format.hpp, namespace
+  // safety). keepout_dofs is empty when the model has no keep-out sphere.
+  ArrayView<float> robot_joints;             // Dc x 20 (ROBO)
+  ArrayView<float> capsules;                 // N x 9 (CAPS)
+  ArrayView<std::uint32_t> collision_pairs;  // P x 2 (CPAI)
+  ArrayView<float> safety_params;            // 1 x 3 (SAFE)
+  ArrayView<std::uint32_t> keepout_dofs;     // 1 x 3 (KEEP)
+  bool has_safety() const { return !robot_joints.empty(); }
 };
 
 // Workspace the verifier needs (floats) for a model with `observed` observed DoFs.
