@@ -9,6 +9,7 @@ add_library(bbip_host STATIC
   src/dataset.cpp
   src/model.cpp
   src/outliers.cpp
+  src/safety_model.cpp
   src/synth.cpp
   src/train.cpp
   src/urdf_model.cpp)

@@ -110,10 +110,11 @@ class Claims:
                                    f"('{pattern}')")
 
 
-def instructions_per_tick(bin_dir, work):
+def instructions_per_tick(bin_dir, work, toggle="one_tick*"):
     """Callgrind's count inside the flash image's controller tick (tick_count: the default model,
     exact sizes) for 240 and 60 frames of the golden demo, per tick of the difference (the first
-    ticks, before the look-ahead has its frames, cancel)."""
+    ticks, before the look-ahead has its frames, cancel). `toggle` names what is counted: the
+    whole tick, or its safety gate step ('*SafetyGate*step*')."""
     if shutil.which("valgrind") is None:
         sys.exit("doc_numbers: valgrind is not installed (scripts/setup.sh installs it)")
     rows = open(GOLDEN).read().splitlines(keepends=True)
@@ -122,8 +123,8 @@ def instructions_per_tick(bin_dir, work):
         demo = os.path.join(work, f"g{n}.csv")
         with open(demo, "w") as f:
             f.writelines(rows[:n + 1])
-        out = run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={work}/cg{n}.out",
-                   "--toggle-collect=one_tick*", os.path.join(bin_dir, "tick_count"), demo])
+        out = run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={work}/cg{n}{len(toggle)}.out",
+                   f"--toggle-collect={toggle}", os.path.join(bin_dir, "tick_count"), demo])
         counts[n] = int(grab(r"Collected : (\d+)", out, "callgrind total"))
     return (counts[240] - counts[60]) / 180.0
 
@@ -151,9 +152,12 @@ def main():
     c.quote("docs/training.md",
             r"all\s+(\d+) injected glitches are dropped \([^)]*\) and (\d+) of the (\d+) natural demos",
             (str(glitches), str(dropped - glitches), str(demos - glitches)))
-    mse = re.findall(r"MSE ([0-9.]+) rad\^2", job)
+    mse = re.findall(r"faults\), MSE ([0-9.]+) rad\^2", job)
     c.quote("README.md", r"On this hug B-BIP's error is ([0-9.]+) rad² and plain BIP's ([0-9.]+)\.",
             tuple(f"{float(v):.4f}" for v in mse[:2]))
+    gated = re.findall(r"; command MSE ([0-9.]+) rad\^2", job)
+    c.quote("README.md", r"within every joint limit, are at ([0-9.]+) and ([0-9.]+)\.",
+            tuple(f"{float(v):.4f}" for v in gated[:2]))
 
     # The golden replays (the committed model and demo) with the default and the older evidences.
     golden = []
@@ -182,6 +186,9 @@ def main():
     # by CPU): 0.5 % is far above that and far below any change of the code's work.
     c.quote("docs/runtime.md", r"instructions per tick, default model \| ([0-9,]+):",
             str(ipt), tolerance=0.005)
+    gate = instructions_per_tick(bin_dir, work, "*SafetyGate*step*")
+    c.quote("docs/safety.md", r"the gate's step costs ([0-9,]+) instructions per tick",
+            str(gate), tolerance=0.005)
 
     if a.eval:
         ev = os.path.join(work, "eval")

@@ -5,7 +5,7 @@ set -euo pipefail
 
 PACKAGES=(
   g++ cmake ninja-build pkg-config
-  libeigen3-dev libccd-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libeigen3-dev libccd-dev libfcl-dev libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libyaml-cpp-dev liburdfdom-dev liborocos-kdl-dev
   python3-numpy python3-scipy python3-matplotlib python3-sklearn python3-torch
   valgrind

@@ -65,7 +65,13 @@ endfunction()
 
 bbip_add_gtest(kinematics_test LABELS kinematics SOURCES firmware/kinematics_test.cpp)
 # Issue 21 (the safety gate): the capsule checks, libccd against the closed form.
-bbip_add_gtest(collision_test LABELS safety SOURCES firmware/collision_test.cpp)
+# FCL (test-only) is the second oracle of the capsule checks.
+find_package(fcl REQUIRED CONFIG)
+bbip_add_gtest(collision_test LABELS safety SOURCES firmware/collision_test.cpp LIBS fcl)
+# The gate itself on the default model's safety model (the demonstrated hugs, the limits, a
+# prediction in the torso or the head, the verifier).
+bbip_add_gtest(safety_gate_test LABELS safety SOURCES firmware/safety_gate_test.cpp
+  LIBS bbip_replay bbip_model_hug_default)
 target_include_directories(kinematics_test SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(kinematics_test PRIVATE ${orocos_kdl_LIBRARIES})
 bbip_add_gtest(dataset_test LABELS dataset SOURCES host_tools/dataset_test.cpp)
@@ -148,9 +154,11 @@ add_executable(tick_count bench/tick_count.cpp)
 target_link_libraries(tick_count PRIVATE bbip_host bbip_model_hug_default bbip_warnings)
 add_executable(tick_benchmark bench/tick_benchmark.cpp)
 target_link_libraries(tick_benchmark PRIVATE bbip_bench_paper_blob bbip_warnings benchmark::benchmark)
+target_compile_definitions(tick_benchmark PRIVATE BBIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The same code built for speed only, for comparison: not bit-exact across targets.
 add_executable(tick_benchmark_fast bench/tick_benchmark.cpp)
 target_link_libraries(tick_benchmark_fast PRIVATE bbip_bench_paper_blob bbip_warnings benchmark::benchmark)
+target_compile_definitions(tick_benchmark_fast PRIVATE BBIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(tick_benchmark_fast PRIVATE -march=native -ffast-math -ffp-contract=fast -UEIGEN_DONT_VECTORIZE)
 # A smoke run so the benchmark binary keeps working (one short repetition, no timing asserted).
 add_test(NAME bench.tick_smoke COMMAND tick_benchmark --benchmark_min_time=0.01)
@@ -215,6 +223,11 @@ add_test(NAME cli.replay_symlinked_demos
   COMMAND ${BBIP_CLI}/replay_symlinked_demos.sh $<TARGET_FILE:bbip>
           ${PROJECT_SOURCE_DIR}/codegen/models/hug_default.blob ${_golden}.csv
           ${CMAKE_CURRENT_BINARY_DIR})
+# Replaying a dataset's directory leaves out what is not a demo (its synth_truth.csv), by name.
+add_test(NAME cli.replay_dataset_dir
+  COMMAND ${BBIP_CLI}/replay_dataset_dir.sh $<TARGET_FILE:bbip>
+          ${PROJECT_SOURCE_DIR}/codegen/models/hug_default.blob ${_golden}.csv
+          ${CMAKE_CURRENT_BINARY_DIR})
 # The committed default models are what the documented commands make (bit for bit).
 add_test(NAME models.default_blobs_reproduce
   COMMAND ${BBIP_CLI}/default_blobs_reproduce.sh $<TARGET_FILE:bbip> ${CMAKE_CURRENT_BINARY_DIR}
@@ -223,7 +236,7 @@ add_test(NAME models.default_blobs_reproduce
 add_test(NAME cli.codegen
   COMMAND ${BBIP_CLI}/codegen.sh $<TARGET_FILE:bbip> ${PROJECT_SOURCE_DIR}/codegen/models/hug_default.blob
           ${CMAKE_CURRENT_BINARY_DIR}/codegen_cli)
-set_tests_properties(cli.replay_symlinked_demos golden.switching_replay
+set_tests_properties(cli.replay_symlinked_demos cli.replay_dataset_dir golden.switching_replay
   golden.switching_replay_frame_evidence golden.switching_replay_pure_classes
   models.default_blobs_reproduce cli.codegen
   PROPERTIES LABELS runtime)

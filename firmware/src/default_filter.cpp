@@ -26,10 +26,10 @@ TickStatus default_filter_tick(const float* observation, float* controlled,
   Controller<DefaultShape, float>::Output out;
   const TickStatus st = g_controller.tick(observation, &out);
   for (int i = 0; i < DefaultShape::kMaxControlled; ++i)
-    controlled[i] = out.controlled[static_cast<std::size_t>(i)];
+    controlled[i] = out.gate.command[static_cast<std::size_t>(i)];
   for (int c = 0; c < DefaultShape::kMaxClasses; ++c)
-    class_probability[c] = out.class_probability[static_cast<std::size_t>(c)];
-  *phase = out.phase;
+    class_probability[c] = out.prediction.class_probability[static_cast<std::size_t>(c)];
+  *phase = out.prediction.phase;
   return st;
 }
 

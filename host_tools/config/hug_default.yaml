@@ -17,6 +17,16 @@ robot:
     - {root: base, tip: left_gripper}
     - {root: base, tip: right_gripper}
 
+safety:
+  # The gate between the filter and the joints (docs/safety.md). Joint position and velocity
+  # limits come from the URDF; capsules from its collision cylinders, spheres and boxes.
+  margin_m: 0.02               # clearance every checked capsule pair keeps
+  time_to_full_speed_s: 0.25   # acceleration limit = velocity limit / this
+  gjk_iterations: 64           # libccd's iteration bound per pair (not converging = collision)
+  keepout:                     # a sphere around the person's head the arms stay out of
+    centre: [head_x, head_y, head_z]
+    radius_m: 0.02
+
 basis:
   count: 9          # Gaussian basis functions per DoF (centres linspace(0, 1.01, count))
   width: 0.012      # their variance, in phase units

@@ -25,6 +25,9 @@ import numpy as np
 RATE_HZ = 120.0
 
 
+OVER_TOLERANCE = 1e-3  # relative
+
+
 def urdf_limits(path):
     limits = {}
     for joint in ET.parse(path).getroot().iter("joint"):
@@ -68,7 +71,9 @@ def trajectory_speeds(header, data, limits, label):
         q = data[:, [i for i, _ in cols]]
         lim = np.array([v for _, v in cols])
         ratio = np.abs(np.diff(q, axis=0)) * RATE_HZ / lim
-        out[method] = (float(ratio.max()), float((ratio > 1.0).any(axis=1).mean()))
+        # Over a limit: by more than the traces' 7 significant digits can resolve (a command held
+        # at its limit, as the safety gate's is, differences to 1 +- 1e-4 of it).
+        out[method] = (float(ratio.max()), float((ratio > 1.0 + OVER_TOLERANCE).any(axis=1).mean()))
     return out
 
 

@@ -39,7 +39,10 @@ from scipy import stats
 
 import command_speed
 
-ORDER = ["B-BIP", "B-BIP-paper", "BIP", "ProMP", "LSTM"]
+ORDER = ["B-BIP", "B-BIP-gated", "B-BIP-paper", "BIP", "ProMP", "LSTM"]
+# B-BIP's command after the safety gate: reported beside the methods, never compared with them
+# (it is B-BIP, limited; the significance tests and the best marks are over the methods alone).
+NOT_A_METHOD = {"B-BIP-gated"}
 
 
 def load_per_demo(path):
@@ -138,7 +141,7 @@ def main():
     # Significance on the two headline sets.
     sig = {}
     for s in ["non_switching", "switching"]:
-        ms = [m for m in methods if sets[m].get(s)]
+        ms = [m for m in methods if sets[m].get(s) and m not in NOT_A_METHOD]
         if len(ms) < 2:
             continue
         keys = sorted(sets[ms[0]][s])
@@ -170,6 +173,10 @@ def main():
                    ("command_speed_non_switching", os.path.join(traces, "non_switching"))):
         if a.urdf and glob.glob(os.path.join(d, "*.csv")):
             results[key] = command_speed.speeds_of_dirs([d], command_speed.urdf_limits(a.urdf))
+    gate = os.path.join(a.eval, "gate.json")
+    if os.path.exists(gate):  # what B-BIP's safety gate did over the test demos (bbip eval)
+        with open(gate) as f:
+            results["gate"] = json.load(f)
     results["unit"] = a.unit  # of the controlled columns; the MSEs are in its square
     with open(os.path.join(a.eval, "results.json"), "w") as f:
         json.dump(results, f, indent=2)
@@ -194,7 +201,8 @@ def write_markdown(out, results, methods, names, mse_unit):
     cols = [s for s in names if any(s in R[m] for m in methods)]
     lines.append("| method | " + " | ".join(cols) + " |")
     lines.append("|---" * (len(cols) + 1) + "|")
-    best = {s: min((R[m][s]["mse"], m) for m in methods if s in R[m])[1] for s in cols}
+    best = {s: min((R[m][s]["mse"], m) for m in methods if s in R[m] and m not in NOT_A_METHOD)[1]
+            for s in cols}
     for m in methods:
         cells = []
         for s in cols:
@@ -202,6 +210,19 @@ def write_markdown(out, results, methods, names, mse_unit):
             cells.append(f"**{c}**" if best[s] == m else c)
         lines.append(f"| {m} | " + " | ".join(cells) + " |")
     lines.append("")
+    if "gate" in results:
+        g = results["gate"]
+        lines.append(
+            f"B-BIP-gated is B-BIP's command after the safety gate (not compared with the methods). "
+            f"Over the {g['ticks']} ticks of the test demos the gate changed the command on "
+            f"{100 * g['changed'] / max(g['ticks'], 1):.1f} % of them (by "
+            f"{g['mean_largest_deviation_rad']:.3f} on the most changed joint, on average) and "
+            f"braked or held on "
+            f"{g['braking_or_held']}; peak joint speed {g['peak_speed_over_limit']:.3f} and "
+            f"acceleration {g['peak_acceleration_over_limit']:.3f} × the limits; "
+            f"{g['ticks_outside_position_limits']} ticks outside a position limit, "
+            f"{g['ticks_within_a_margin']} with a pair within its margin.")
+        lines.append("")
     for s, entry in results["significance"].items():
         if "tukey_hsd" in entry:
             lines.append(f"Tukey HSD p-values, {s}: " + ", ".join(

@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cstdio>
 #include <fstream>
@@ -59,8 +60,8 @@ Config load_config(const std::filesystem::path& path) {
     throw ConfigError(file + ": " + e.what());
   }
   if (!root.IsMap()) throw ConfigError(file + ": expected a mapping at the top level");
-  static const std::set<std::string> known = {"dataset", "robot",    "basis",
-                                              "filter",  "training", "single_class"};
+  static const std::set<std::string> known = {"dataset",  "robot",        "basis", "filter",
+                                              "training", "single_class", "safety"};
   for (const auto& kv : root) {
     const auto key = kv.first.as<std::string>();
     if (key == "observed" || key == "controlled" || key == "units") {
@@ -186,6 +187,50 @@ Config load_config(const std::filesystem::path& path) {
       cfg.robot.chains.emplace_back(ch["root"].as<std::string>(), ch["tip"].as<std::string>());
     }
   }
+  if (root["safety"]) {
+    const YAML::Node sf =
+        section("safety", {"margin_m", "time_to_full_speed_s", "gjk_iterations", "keepout"});
+    SafetyConfig& sc = cfg.safety;
+    sc.enabled = true;
+    number(sf, "safety", "margin_m", sc.margin_m, 0.0, 0.5);
+    number(sf, "safety", "time_to_full_speed_s", sc.time_to_full_speed_s, 1e-3, 10.0);
+    double iters = sc.gjk_iterations;
+    number(sf, "safety", "gjk_iterations", iters, 1,
+           static_cast<double>(blob::safety::kMaxGjkIterations));
+    sc.gjk_iterations = static_cast<int>(iters);
+    if (iters != static_cast<double>(sc.gjk_iterations)) {
+      throw ConfigError(file + ": 'safety.gjk_iterations' must be an integer");
+    }
+    if (const YAML::Node k = sf["keepout"]) {
+      if (!k.IsMap() || !k["centre"]) {
+        throw ConfigError(file +
+                          ": 'safety.keepout' needs 'centre' (three observed columns) and "
+                          "optionally 'radius_m'");
+      }
+      for (const auto& kv : k) {
+        const auto key = kv.first.as<std::string>();
+        if (key != "centre" && key != "radius_m") {
+          throw ConfigError(file + ": unknown key 'safety.keepout." + key + "'");
+        }
+      }
+      sc.keepout_centre = string_list(k["centre"], file, "safety.keepout.centre");
+      if (sc.keepout_centre.size() != 3 || sc.keepout_centre[0] == sc.keepout_centre[1] ||
+          sc.keepout_centre[1] == sc.keepout_centre[2] ||
+          sc.keepout_centre[0] == sc.keepout_centre[2]) {
+        throw ConfigError(file +
+                          ": 'safety.keepout.centre' must name three different observed "
+                          "columns (x, y, z)");
+      }
+      for (const auto& n : sc.keepout_centre) {
+        if (std::find(cfg.columns.observed.begin(), cfg.columns.observed.end(), n) ==
+            cfg.columns.observed.end()) {
+          throw ConfigError(file + ": 'safety.keepout.centre' names '" + n +
+                            "', which is not an observed column");
+        }
+      }
+      number(k, "safety.keepout", "radius_m", sc.keepout_radius_m, 0.0, 5.0);
+    }
+  }
   if (!cfg.defaulted.empty()) {
     std::string list;
     for (const auto& d : cfg.defaulted)
@@ -240,6 +285,20 @@ void write_config(const Config& c, const std::filesystem::path& path, const std:
   e << YAML::Key << "split_seed" << YAML::Value << t.split_seed;
   e << YAML::Key << "validation_fraction" << YAML::Value << exact_text(t.validation_fraction);
   e << YAML::Key << "outlier_sigma" << YAML::Value << exact_text(t.outlier_sigma) << YAML::EndMap;
+  if (c.safety.enabled) {
+    const SafetyConfig& sc = c.safety;
+    e << YAML::Key << "safety" << YAML::Value << YAML::BeginMap;
+    e << YAML::Key << "margin_m" << YAML::Value << exact_text(sc.margin_m);
+    e << YAML::Key << "time_to_full_speed_s" << YAML::Value << exact_text(sc.time_to_full_speed_s);
+    e << YAML::Key << "gjk_iterations" << YAML::Value << sc.gjk_iterations;
+    if (!sc.keepout_centre.empty()) {
+      e << YAML::Key << "keepout" << YAML::Value << YAML::BeginMap;
+      e << YAML::Key << "centre" << YAML::Value << YAML::Flow << sc.keepout_centre;
+      e << YAML::Key << "radius_m" << YAML::Value << exact_text(sc.keepout_radius_m);
+      e << YAML::EndMap;
+    }
+    e << YAML::EndMap;
+  }
   if (c.single_class_train) {
     const TrainSettings& b = *c.single_class_train;
     e << YAML::Key << "single_class" << YAML::Value << YAML::BeginMap;

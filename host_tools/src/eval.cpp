@@ -40,7 +40,8 @@ double seconds_since(Clock::time_point t0) {
 }
 
 // Controlled predictions per demo frame from a replay (its ticks run from the first frame).
-Eigen::MatrixXd frame_predictions(const ReplayResult& r, const Demo& d, Eigen::MatrixXd* probs) {
+Eigen::MatrixXd frame_predictions(const ReplayResult& r, const Demo& d, Eigen::MatrixXd* probs,
+                                  bool command = false) {
   const auto T = d.observed.rows();
   const auto dc = static_cast<Eigen::Index>(r.rows.front().controlled.size());
   const auto nc = static_cast<Eigen::Index>(r.rows.front().class_probability.size());
@@ -50,8 +51,9 @@ Eigen::MatrixXd frame_predictions(const ReplayResult& r, const Demo& d, Eigen::M
     long k = tick_of(d.t(0), d.t(f), r.tick_period_s);
     k = std::clamp<long>(k, 0, static_cast<long>(r.rows.size()) - 1);
     const auto& row = r.rows[static_cast<std::size_t>(k)];
+    const std::vector<double>& v = command ? row.command : row.controlled;
     for (Eigen::Index j = 0; j < dc; ++j)
-      out(f, j) = row.controlled[static_cast<std::size_t>(j)];
+      out(f, j) = v[static_cast<std::size_t>(j)];
     if (probs != nullptr) {
       for (Eigen::Index c = 0; c < nc; ++c)
         (*probs)(f, c) = row.class_probability[static_cast<std::size_t>(c)];
@@ -126,6 +128,12 @@ struct Evaluation {
   std::vector<TestDemo> tests;
   std::map<std::string, std::vector<Eigen::MatrixXd>> pred;
   std::vector<Eigen::MatrixXd> bbip_probs;  // B-BIP's class probabilities per test demo
+  // B-BIP's gated command (the method "B-BIP-gated" when the model has a safety model), and what
+  // the gate did over the test demos.
+  std::vector<Eigen::MatrixXd> bbip_commands;
+  CommandCheck gate_check;
+  long gate_ticks = 0, gate_stopped = 0;
+  bool gated = false;
 };
 
 std::vector<std::string> checked_methods(const std::vector<std::string>& asked) {
@@ -205,9 +213,27 @@ std::vector<Eigen::MatrixXd> predict_filter(Evaluation& ev, const std::string& m
   }
   const auto engine = make_replay_engine(m == "BIP" ? ev.blob_bip : ev.blob, cc);
   std::vector<Eigen::MatrixXd> out(ev.tests.size());
+  const bool gated = m == "B-BIP" && engine->gated();
+  if (gated) {
+    ev.gated = true;
+    ev.bbip_commands.assign(ev.tests.size(), Eigen::MatrixXd());
+  }
   for (std::size_t i = 0; i < ev.tests.size(); ++i) {
     const ReplayResult r = engine->run(read_csv(ev.tests[i].demo->path));
     out[i] = frame_predictions(r, *ev.tests[i].demo, m == "B-BIP" ? &ev.bbip_probs[i] : nullptr);
+    if (gated) {
+      ev.bbip_commands[i] = frame_predictions(r, *ev.tests[i].demo, nullptr, true);
+      CommandCheck& g = ev.gate_check;
+      const CommandCheck& c = r.command_check;
+      g.worst_speed = std::max(g.worst_speed, c.worst_speed);
+      g.worst_acceleration = std::max(g.worst_acceleration, c.worst_acceleration);
+      g.outside_position_limits += c.outside_position_limits;
+      g.within_margin += c.within_margin;
+      g.changed += c.changed;
+      g.deviation_sum += c.deviation_sum;
+      ev.gate_ticks += static_cast<long>(r.rows.size());
+      ev.gate_stopped += r.gate.braking + r.gate.held;
+    }
     progress(m, i, ev.tests.size(), tm);
   }
   return out;
@@ -497,6 +523,28 @@ int run_eval(const EvalOptions& opt) {
     } else {
       ev.pred[m] = predict_filter(ev, m);
     }
+  }
+  if (ev.gated) {
+    // B-BIP's gated command joins the tables as its own row (the report keeps it out of the
+    // comparisons between methods), and what the gate did goes beside them.
+    ev.pred["B-BIP-gated"] = ev.bbip_commands;
+    ev.methods.insert(std::find(ev.methods.begin(), ev.methods.end(), "B-BIP") + 1, "B-BIP-gated");
+    const CommandCheck& g = ev.gate_check;
+    std::ofstream f(opt.out / "gate.json");
+    f << "{\"ticks\": " << ev.gate_ticks << ", \"changed\": " << g.changed
+      << ", \"braking_or_held\": " << ev.gate_stopped
+      << ", \"peak_speed_over_limit\": " << g.worst_speed
+      << ", \"peak_acceleration_over_limit\": " << g.worst_acceleration
+      << ", \"ticks_outside_position_limits\": " << g.outside_position_limits
+      << ", \"ticks_within_a_margin\": " << g.within_margin << ", \"mean_largest_deviation_rad\": "
+      << g.deviation_sum / static_cast<double>(std::max(ev.gate_ticks, 1L)) << "}\n";
+    std::printf(
+        "  safety gate over the test demos (%ld ticks): changed %.1f %%, braking or held "
+        "%ld; peak speed %.3f, acceleration %.3f x the limits; %d ticks outside a "
+        "position limit, %d within a margin\n",
+        ev.gate_ticks, 100.0 * static_cast<double>(g.changed) / static_cast<double>(ev.gate_ticks),
+        ev.gate_stopped, g.worst_speed, g.worst_acceleration, g.outside_position_limits,
+        g.within_margin);
   }
   write_per_demo(ev);
   write_traces(ev);

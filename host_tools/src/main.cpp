@@ -8,9 +8,12 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <filesystem>
+#include <fstream>
 #include <map>
 
 #include "bbip/blob/verify.hpp"
@@ -31,15 +34,10 @@ namespace {
 
 using namespace bbip::host;
 
-RobotDescription robot_from(const Config& cfg) {
-  if (cfg.robot.urdf.empty()) return load_default_robot();
-  return load_robot(cfg.robot.urdf, cfg.robot.chains);
-}
-
 int run_synth(const SynthOptions& opt, const std::string& config_path) {
   const Config cfg =
       load_config(config_path.empty() ? default_config_path() : std::filesystem::path(config_path));
-  const RobotDescription robot = robot_from(cfg);
+  const RobotDescription robot = robot_of(cfg);
   std::printf(
       "bbip synth: writing %d classes x %d %speople x %d demos + 2 x %d switching demos to %s\n", 3,
       opt.participants, opt.population == Population::kHeldOut ? "held-out " : "",
@@ -139,6 +137,37 @@ int run_train(const std::string& data_dir, const std::string& config_path, const
   std::printf("\n  model %08x: %u classes, %u members, state %u, LDA rank %u, blob %zu bytes\n",
               view.model_id, view.dims.classes, view.dims.members, view.dims.state(),
               view.dims.lda_rank, bytes.size());
+  if (!model.safety.empty()) {
+    const SafetyModel& sm = model.safety;
+    std::printf(
+        "  safety model: %d capsules, %d pairs checked (left out: %d on one body or "
+        "neighbouring links, %d within the margin at the zero pose)%s\n",
+        sm.capsule_count(), sm.pair_count(), sm.adjacent_pairs, sm.zero_pose_pairs,
+        sm.keepout.empty() ? "" : ", with the head keep-out");
+    std::vector<const Demo*> all;
+    for (const auto* list : {&ds.demos, &ds.switching}) {
+      for (const auto& d : *list)
+        all.push_back(&d);
+    }
+    const SafetyAudit audit = audit_demonstrations(bytes, all);
+    std::printf(
+        "  safety model against the demonstrated robot: %d of %d demos (%d of %d frames) "
+        "come within a margin%s\n",
+        audit.demos_within, audit.demos, audit.frames_within, audit.frames,
+        audit.demos_within > 0 ? "; the gate would stop them there:" : "");
+    auto name = [&](int i) {
+      return i == sm.capsule_count() ? std::string("keep-out")
+                                     : sm.capsule_links[static_cast<std::size_t>(i)];
+    };
+    for (std::size_t i = 0; i < audit.pairs.size() && i < 6; ++i) {
+      const PairAudit& p = audit.pairs[i];
+      std::printf("    %s vs %s: %d frames in %d demos, clearance down to %.3f m\n",
+                  name(p.first).c_str(), name(p.second).c_str(), p.frames, p.demos,
+                  p.min_clearance_m);
+    }
+  } else {
+    std::printf("  safety model: none (the config has no 'safety' section)\n");
+  }
   std::printf("  wrote %s and %s in %.2f s\n", out.c_str(), manifest.c_str(), rep.seconds);
   return 0;
 }
@@ -203,6 +232,45 @@ int run_inspect(const std::string& path) {
     std::printf(" %s", view.dof_names.at(i));
   std::printf("\n  tick rate: %g Hz (the phase velocities are per tick)\n",
               static_cast<double>(view.tick_rate_hz));
+  if (view.has_safety()) {
+    namespace s = bbip::blob::safety;
+    const auto& J = view.robot_joints;
+    const auto& C = view.capsules;
+    const auto& P = view.safety_params;
+    std::printf(
+        "  safety model: %u capsules, %u pairs checked, margin %.3f m, GJK at most %g "
+        "iterations per pair",
+        C.rows(), view.collision_pairs.rows(), static_cast<double>(P[s::kMargin]),
+        static_cast<double>(P[s::kGjkIterations]));
+    if (!view.keepout_dofs.empty()) {
+      std::printf("; keep-out sphere %.3f m around %s, %s, %s",
+                  static_cast<double>(P[s::kKeepoutRadius]),
+                  view.dof_names.at(view.keepout_dofs[0]), view.dof_names.at(view.keepout_dofs[1]),
+                  view.dof_names.at(view.keepout_dofs[2]));
+    }
+    std::printf("\n    %-10s %5s %8s %8s %9s %10s\n", "joint", "chain", "lower", "upper",
+                "vel rad/s", "acc rad/s2");
+    for (std::uint32_t j = 0; j < J.rows(); ++j) {
+      std::printf(
+          "    %-10s %5g %8.3f %8.3f %9.2f %10.2f\n", view.dof_names.at(view.dims.observed + j),
+          static_cast<double>(J(j, s::kJointChain)), static_cast<double>(J(j, s::kJointLower)),
+          static_cast<double>(J(j, s::kJointUpper)), static_cast<double>(J(j, s::kJointVelocity)),
+          static_cast<double>(J(j, s::kJointAcceleration)));
+    }
+    std::printf("    capsules (chain, link: radius, length):");
+    for (std::uint32_t i = 0; i < C.rows(); ++i) {
+      const double dx = static_cast<double>(C(i, s::kCapsuleB) - C(i, s::kCapsuleA));
+      const double dy = static_cast<double>(C(i, s::kCapsuleB + 1) - C(i, s::kCapsuleA + 1));
+      const double dz = static_cast<double>(C(i, s::kCapsuleB + 2) - C(i, s::kCapsuleA + 2));
+      std::printf(
+          "%s %u: %g,%g: %.3f, %.3f", i % 4 == 0 ? "\n     " : "", i,
+          static_cast<double>(C(i, s::kCapsuleChain)), static_cast<double>(C(i, s::kCapsuleLink)),
+          static_cast<double>(C(i, s::kCapsuleRadius)), std::sqrt(dx * dx + dy * dy + dz * dz));
+    }
+    std::printf("\n");
+  } else {
+    std::printf("  safety model: none (the gate passes this model's predictions through)\n");
+  }
   for (std::uint32_t i = 0; i < view.metadata.count(); ++i)
     std::printf("  %s\n", view.metadata.at(i));
   std::printf("  verification: ok, model id %08x\n", view.model_id);
@@ -232,7 +300,19 @@ int run_replay(const ReplayArgs& a) {
   const bool dir = fs::is_directory(a.demo);
   if (dir) {
     for (const auto& e : fs::recursive_directory_iterator(a.demo)) {
-      if (e.is_regular_file() && e.path().extension() == ".csv") demos.push_back(e.path());
+      if (!e.is_regular_file() || e.path().extension() != ".csv") continue;
+      // A CSV whose first column is not `t` is not a demo (a dataset's synth_truth.csv, say):
+      // named and left out, before any replay runs.
+      std::ifstream f(e.path());
+      std::string header;
+      std::getline(f, header);
+      const std::string first = header.substr(0, header.find(','));
+      if (first != "t" && first != "t\r") {
+        std::printf("bbip replay: skipping %s: not a demo (its first column is '%s', not 't')\n",
+                    e.path().c_str(), first.c_str());
+        continue;
+      }
+      demos.push_back(e.path());
     }
     std::sort(demos.begin(), demos.end());
     fs::create_directories(a.out);
@@ -244,6 +324,8 @@ int run_replay(const ReplayArgs& a) {
               demos.size());
   double mse_sum = 0;
   int with_truth = 0;
+  CommandCheck total;
+  long total_ticks = 0, stopped = 0;
   for (const auto& p : demos) {
     const auto table = read_csv(p);
     const ReplayResult r = engine->run(table);
@@ -270,9 +352,49 @@ int run_replay(const ReplayArgs& a) {
     for (std::size_t c = 0; c < names.size(); ++c)
       std::printf(" %s %.3f", names[c].c_str(), last.class_probability[c]);
     std::printf("\n");
+    if (engine->gated()) {
+      std::printf("    safety gate: ticks passed %u, limited %u, braking %u, held %u, escaping %u",
+                  r.gate.passed, r.gate.limited, r.gate.braking, r.gate.held, r.gate.escaping);
+      if (r.command_mse >= 0) std::printf("; command MSE %.5f rad^2", r.command_mse);
+      const CommandCheck& cc = r.command_check;
+      std::printf(
+          "; peak speed %.3f, acceleration %.3f x the limits; %d ticks outside a position "
+          "limit, %d within a margin",
+          cc.worst_speed, cc.worst_acceleration, cc.outside_position_limits, cc.within_margin);
+      total.worst_speed = std::max(total.worst_speed, cc.worst_speed);
+      total.worst_acceleration = std::max(total.worst_acceleration, cc.worst_acceleration);
+      total.outside_position_limits += cc.outside_position_limits;
+      total.within_margin += cc.within_margin;
+      total.changed += cc.changed;
+      total.deviation_sum += cc.deviation_sum;
+      total_ticks += static_cast<long>(r.rows.size());
+      stopped += r.gate.braking + r.gate.held;
+      for (const auto& row : r.rows) {
+        if (row.gate != bbip::fw::GateState::kBraking && row.gate != bbip::fw::GateState::kHeld)
+          continue;
+        std::printf("; first stop at t %.3f s: %s, clearance %.3f m%s", row.t,
+                    engine->pair_name(row.pair).c_str(), static_cast<double>(row.pair.clearance_m),
+                    r.gate.not_converged > 0 ? " (GJK did not converge on some)" : "");
+        break;
+      }
+      std::printf("\n");
+    } else {
+      std::printf("    safety gate: none (the model has no safety model; predictions unchecked)\n");
+    }
   }
   if (with_truth > 1)
     std::printf("  mean MSE over %d demos: %.5f rad^2\n", with_truth, mse_sum / with_truth);
+  if (engine->gated() && demos.size() > 1) {
+    std::printf(
+        "  safety gate over %zu demos, %ld ticks: the command changed on %.1f %% (by %.3f "
+        "on the most changed joint, on average), braking or held on %ld; peak speed %.3f and "
+        "acceleration %.3f x the limits; %d ticks "
+        "outside a position limit, %d within a margin\n",
+        demos.size(), total_ticks,
+        100.0 * static_cast<double>(total.changed) / static_cast<double>(total_ticks),
+        total.deviation_sum / static_cast<double>(total_ticks), stopped, total.worst_speed,
+        total.worst_acceleration, total.outside_position_limits, total.within_margin);
+  }
   std::printf("  wrote %s\n", a.out.c_str());
   return 0;
 }

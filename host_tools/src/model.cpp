@@ -102,6 +102,17 @@ std::vector<std::uint8_t> TrainedModel::to_blob() const {
     w.add_f32(t::kEvidenceNoise, 0, d.observed, d.observed, to_f32(evidence_noise), false);
   }
   w.add_f32(t::kTickRate, 0, 1, 1, {static_cast<float>(tick_rate_hz)}, false);
+  if (!safety.empty()) {
+    namespace s = blob::safety;
+    w.add_f32(t::kRobotJoints, 0, d.controlled, s::kJointColumns, safety.joints, false);
+    w.add_f32(t::kCapsules, 0, static_cast<std::uint32_t>(safety.capsule_count()),
+              s::kCapsuleColumns, safety.capsules, false);
+    w.add_u32(t::kCollisionPairs, 0, static_cast<std::uint32_t>(safety.pair_count()), 2,
+              safety.pairs, false);
+    w.add_f32(t::kSafetyParams, 0, 1, s::kParamColumns,
+              {safety.params.begin(), safety.params.end()}, false);
+    if (!safety.keepout.empty()) w.add_u32(t::kKeepout, 0, 1, 3, safety.keepout, false);
+  }
   return w.finish(d);
 }
 
@@ -129,6 +140,26 @@ TrainedModel TrainedModel::from_view(const blob::ModelView& v) {
   m.metadata = strings(v.metadata);
   if (!v.evidence_noise.empty()) m.evidence_noise = from_view_f32(v.evidence_noise);
   m.tick_rate_hz = static_cast<double>(v.tick_rate_hz);
+  if (v.has_safety()) {
+    auto floats = [](const blob::ArrayView<float>& a) {
+      std::vector<float> out(a.size());
+      for (std::uint32_t i = 0; i < a.size(); ++i)
+        out[i] = a[i];
+      return out;
+    };
+    auto u32s = [](const blob::ArrayView<std::uint32_t>& a) {
+      std::vector<std::uint32_t> out(a.size());
+      for (std::uint32_t i = 0; i < a.size(); ++i)
+        out[i] = a[i];
+      return out;
+    };
+    m.safety.joints = floats(v.robot_joints);
+    m.safety.capsules = floats(v.capsules);
+    m.safety.pairs = u32s(v.collision_pairs);
+    for (std::uint32_t i = 0; i < 3; ++i)
+      m.safety.params[i] = v.safety_params[i];
+    if (!v.keepout_dofs.empty()) m.safety.keepout = u32s(v.keepout_dofs);
+  }
   return m;
 }
 

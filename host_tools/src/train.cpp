@@ -344,6 +344,7 @@ TrainedModel train(const Dataset& data, const Config& config, const TrainOptions
   m.process_noise << 0.25, 0.5, 0.5, 1.0;
   m.process_noise *= ts.process_noise;
   fit_class_lda(mem, m, Do);
+  m.safety = build_safety_model(config);
   m.metadata = {"trainer=bbip " + std::string("0.1.0"), "dataset=" + data.root.filename().string(),
                 "config=" + config.path.filename().string(),
                 "split_seed=" + std::to_string(ts.split_seed),

@@ -10,11 +10,15 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include "bbip/blob/writer.hpp"
 #include "bbip/fw/controller.hpp"
+#include "bbip/fw/safety_gate.hpp"
 #include "bbip/model/hug_default/model_dims.hpp"
 
 namespace {
@@ -90,6 +94,68 @@ void BM_TickPaperScale(benchmark::State& s) {
 }
 BENCHMARK(BM_TickDefaultModel)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_TickPaperScale)->Unit(benchmark::kMicrosecond);
+
+// The safety gate's step alone (limits, two FK, the default model's 224 capsule pairs), fed the
+// golden switching demo's own robot trajectory and head as prediction and observation: the case
+// of a hug that passes the checks. gjk_per_tick is how many pairs the bounding spheres left to GJK.
+void BM_SafetyGateHug(benchmark::State& state) {
+  using Shape = bbip::fw::ExactShape<DefaultDims>;
+  namespace m = bbip::model::hug_default;
+  const std::vector<std::uint8_t> blob(m::kBlob, m::kBlob + m::kBlobSize);
+  bbip::blob::ModelView v;
+  if (bbip::blob::verify_bytes(blob, &v) != bbip::blob::Status::kOk || !v.has_safety()) {
+    state.SkipWithError("the default model has no verified safety model");
+    g_failed = true;
+    return;
+  }
+  // The demo's columns by name (a plain reader: this file is also built with -march=native, and
+  // host code built without it must not share Eigen types with it).
+  std::ifstream in(BBIP_SOURCE_DIR "/tests/golden/left_high_to_right_high_s01_d01.csv");
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  for (std::stringstream h(line); std::getline(h, line, ',');)
+    header.push_back(line);
+  auto column = [&](const char* name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  std::vector<float> y, q;
+  for (std::string row; std::getline(in, row);) {
+    std::vector<double> values;
+    for (std::stringstream r(row); std::getline(r, line, ',');)
+      values.push_back(std::stod(line));
+    if (values.size() != header.size()) break;
+    for (const char* n : DefaultDims::kObservedNames)
+      y.push_back(static_cast<float>(values[column(n)]));
+    for (const char* n : DefaultDims::kControlledNames)
+      q.push_back(static_cast<float>(values[column(n)]));
+  }
+  const auto frames = static_cast<Eigen::Index>(q.size() / DefaultDims::kControlled);
+  if (frames == 0) {
+    state.SkipWithError("cannot read the golden demo");
+    g_failed = true;
+    return;
+  }
+  auto gate = std::make_unique<bbip::fw::SafetyGate<Shape>>();
+  gate->configure(v, v.tick_rate_hz);
+  bbip::fw::GateOutput<Shape> out;
+  Eigen::Index k = 0;
+  double gjk = 0, ticks = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(gate->step(&q[static_cast<std::size_t>(k * DefaultDims::kControlled)],
+                                        &y[static_cast<std::size_t>(k * DefaultDims::kObserved)],
+                                        &out));
+    gjk += out.gjk_calls;
+    ticks += 1;
+    if (++k == frames) {
+      k = 0;
+      gate->reset();
+    }
+  }
+  state.counters["gjk_per_tick"] = ticks > 0 ? gjk / ticks : 0;
+  state.counters["pairs"] = gate->pairs();
+}
+BENCHMARK(BM_SafetyGateHug)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

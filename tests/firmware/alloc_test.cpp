@@ -14,6 +14,7 @@
 
 #include "bbip/fw/collision.hpp"
 #include "bbip/fw/controller.hpp"
+#include "bbip/fw/safety_gate.hpp"
 #include "bbip/model/hug_default/model_dims.hpp"
 
 // This file replaces the allocators and calls each of them: manual memory management is its point.
@@ -237,6 +238,41 @@ TEST(NoHeap, TenThousandTicksAfterInitAllocateNothing) {
   EXPECT_EQ(g_filter.counters().ticks, 10000u);
   EXPECT_GT(g_filter.counters().predict_only, 0u);
   EXPECT_GT(g_filter.counters().rejected_non_finite, 0u);
+  const auto& g = g_filter.gate().counters();  // every tick went through the safety gate
+  EXPECT_EQ(g.passed + g.limited + g.braking + g.held + g.escaping, 10000u);
+}
+
+bbip::fw::SafetyGate<bbip::fw::ExactShape<Dims>> g_gate;
+
+TEST(NoHeap, TheGateBrakingAndHoldingAllocatesNothing) {
+  // Predictions that jump across the joint ranges every second land in collisions: the gate
+  // brakes and holds, and resumes, with no allocation.
+  static float workspace[Dims::kObserved * Dims::kObserved];
+  bbip::blob::ModelView v;
+  ASSERT_EQ(bbip::blob::verify(bbip::model::hug_default::kBlob, bbip::model::hug_default::kBlobSize,
+                               nullptr, workspace, sizeof workspace / sizeof workspace[0], &v),
+            bbip::blob::Status::kOk);
+  ASSERT_TRUE(v.has_safety());
+  g_gate.configure(v, v.tick_rate_hz);
+  float pred[Dims::kControlled] = {};
+  const float y[Dims::kObserved] = {0.7f, 0.0f, 0.9f, 0.5f, -0.2f, 0.2f, 0.5f, 0.2f, 0.2f};
+  bbip::fw::GateOutput<bbip::fw::ExactShape<Dims>> out;
+  std::uint32_t state = 12345;
+  g_allocations = 0;
+  g_counting = true;
+  for (int t = 0; t < 4000; ++t) {
+    if (t % 120 == 0) {
+      for (float& p : pred) {
+        state = state * 1664525u + 1013904223u;  // a fixed LCG: the same jumps every run
+        p = -2.0f + 4.0f * static_cast<float>(state >> 8) / 16777216.0f;
+      }
+    }
+    (void)g_gate.step(pred, y, &out);
+  }
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0) << "heap allocations in 4000 gate steps";
+  EXPECT_GT(g_gate.counters().braking + g_gate.counters().held, 0u);
+  EXPECT_GT(g_gate.counters().limited + g_gate.counters().escaping, 0u);  // and it moves again
 }
 
 TEST(NoHeap, CapsuleChecksAllocateNothing) {

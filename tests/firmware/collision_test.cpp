@@ -1,6 +1,13 @@
 // The safety gate's capsule checks (issue 21): libccd's GJK decision against the closed-form
-// segment distance, on hand-made cases and on 100,000 random configurations of the default robot.
+// segment distance, on hand-made cases and on 100,000 random configurations of the default robot,
+// and the closed form against FCL (Debian libfcl-dev, test-only) as a second oracle.
+#include <fcl/geometry/shape/capsule.h>
+#include <fcl/narrowphase/collision_object.h>
+#include <fcl/narrowphase/distance.h>
 #include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <memory>
 
 #include <cstdio>
 #include <random>
@@ -23,6 +30,23 @@ PlacedCapsule cap(V3 a, V3 b, double r) {
 
 double clearance(const PlacedCapsule& p, const PlacedCapsule& q) {
   return bbip::fw::capsule_clearance(p.a, p.b, p.radius, q.a, q.b, q.radius);
+}
+
+// FCL's distance between two capsules (its capsules are centred, along z).
+fcl::CollisionObjectd fcl_object(const PlacedCapsule& c) {
+  const V3 d = c.b - c.a;
+  fcl::Transform3d pose = fcl::Transform3d::Identity();
+  pose.translation() = 0.5 * (c.a + c.b);
+  if (d.norm() > 0) pose.linear() = Eigen::Quaterniond::FromTwoVectors(V3::UnitZ(), d).matrix();
+  return fcl::CollisionObjectd(std::make_shared<fcl::Capsuled>(c.radius, d.norm()), pose);
+}
+
+double fcl_distance(const PlacedCapsule& p, const PlacedCapsule& q) {
+  const fcl::CollisionObjectd a = fcl_object(p), b = fcl_object(q);
+  fcl::DistanceRequestd request;
+  fcl::DistanceResultd result;
+  fcl::distance(&a, &b, request, result);
+  return result.min_distance;
 }
 
 TEST(Collision, HandMadeCases) {
@@ -73,6 +97,8 @@ TEST(Collision, RandomConfigurationsAgreeWithTheClosedForm) {
   std::mt19937_64 rng(21);
   const double margin = 0.02;
   long pairs = 0, disagree = 0, in_band = 0, not_converged = 0, collisions = 0;
+  long fcl_pairs = 0, fcl_disagree = 0;
+  double fcl_worst = 0;  // the largest |FCL - closed form| over clear pairs near the margin
   std::uint32_t most_calls = 0;
   bbip::fw::ChainFrames<double, 7> fl, fr;
   for (int n = 0; n < 100000; ++n) {
@@ -107,6 +133,17 @@ TEST(Collision, RandomConfigurationsAgreeWithTheClosedForm) {
         }
         const bool want = d < margin;
         collisions += want ? 1 : 0;
+        // FCL on every pair within 5 cm of the margin (the rest are far from the decision).
+        if (std::abs(d - margin) < 0.05) {
+          ++fcl_pairs;
+          const double f = fcl_distance(p, q);
+          if (d > 0) fcl_worst = std::max(fcl_worst, std::abs(f - d));
+          if ((f < margin) != want) {  // the +-1e-6 m band is already left out
+            if (++fcl_disagree <= 5) {
+              ADD_FAILURE() << "configuration " << n << ": clearance " << d << " m, FCL " << f;
+            }
+          }
+        }
         if ((got != PairCheck::kClear) != want) {
           if (++disagree <= 5) {
             ADD_FAILURE() << "configuration " << n << ": clearance " << d << " m, libccd says "
@@ -123,7 +160,13 @@ TEST(Collision, RandomConfigurationsAgreeWithTheClosedForm) {
       "%ld capsule pairs: %ld within the margin, %ld in the +-1e-6 m band, %ld disagreements, "
       "%ld not converged, at most %u support calls (bound %u)\n",
       pairs, collisions, in_band, disagree, not_converged, most_calls, kIterations + 1);
+  std::printf(
+      "FCL on the %ld pairs within 5 cm of the margin: %ld decisions differ outside "
+      "+-1e-6 m, largest |FCL - closed form| on clear pairs %.3g m\n",
+      fcl_pairs, fcl_disagree, fcl_worst);
   EXPECT_EQ(disagree, 0);
+  EXPECT_EQ(fcl_disagree, 0);
+  EXPECT_GT(fcl_pairs, 10000);
   EXPECT_EQ(not_converged, 0);
   EXPECT_GT(collisions, 1000);  // the sample reaches the decision boundary from both sides
 }

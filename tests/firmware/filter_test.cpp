@@ -113,14 +113,15 @@ TEST(Runtime, DoublePrecisionInstantiationAgreesWithFloat) {
   double worst = 0, worst_p = 0, worst_phase = 0;
   for (std::size_t i = 0; i < of.size(); ++i) {
     for (int k = 0; k < Dims::kControlled; ++k) {
-      worst = std::max(worst, std::abs(of[i].controlled[static_cast<std::size_t>(k)] -
-                                       og[i].controlled[static_cast<std::size_t>(k)]));
+      worst = std::max(worst, std::abs(of[i].prediction.controlled[static_cast<std::size_t>(k)] -
+                                       og[i].prediction.controlled[static_cast<std::size_t>(k)]));
     }
     for (int c = 0; c < Dims::kClasses; ++c) {
-      worst_p = std::max(worst_p, std::abs(of[i].class_probability[static_cast<std::size_t>(c)] -
-                                           og[i].class_probability[static_cast<std::size_t>(c)]));
+      worst_p = std::max(worst_p,
+                         std::abs(of[i].prediction.class_probability[static_cast<std::size_t>(c)] -
+                                  og[i].prediction.class_probability[static_cast<std::size_t>(c)]));
     }
-    worst_phase = std::max(worst_phase, std::abs(of[i].phase - og[i].phase));
+    worst_phase = std::max(worst_phase, std::abs(of[i].prediction.phase - og[i].prediction.phase));
   }
   std::printf(
       "float vs double over %zu ticks: controlled %.3g rad, class probability %.3g, phase %.3g\n",
@@ -139,7 +140,7 @@ TEST(Runtime, MissingObservationIsPredictOnly) {
   Filter::Output o;
   EXPECT_EQ(f->tick(nullptr, &o), TickStatus::kPredictOnly);
   EXPECT_EQ(f->counters().predict_only, 1u);
-  EXPECT_GT(o.phase, 0.0f);  // phase still propagates
+  EXPECT_GT(o.prediction.phase, 0.0f);  // phase still propagates
 }
 
 TEST(Runtime, BadObservationsAreRejectedAndNeverReachTheState) {
@@ -180,8 +181,8 @@ TEST(Runtime, NumericalBlowUpIsDetectedAndReset) {
   Filter::Output o;
   EXPECT_EQ(f->tick(y, &o), TickStatus::kStateFault);
   EXPECT_EQ(f->counters().state_faults, 1u);
-  EXPECT_TRUE(std::isfinite(o.phase));
-  for (float v : o.controlled)
+  EXPECT_TRUE(std::isfinite(o.prediction.phase));
+  for (float v : o.prediction.controlled)
     EXPECT_TRUE(std::isfinite(v));
   // And it carries on normally.
   for (int k = 0; k < Dims::kObserved; ++k)
@@ -195,16 +196,16 @@ TEST(Runtime, ClassProbabilitiesFollowTheSwitch) {
   run<Filter, float>(*f, out);
   for (const auto& o : out) {
     float sum = 0;
-    for (float p : o.class_probability)
+    for (float p : o.prediction.class_probability)
       sum += p;
     ASSERT_NEAR(sum, 1.0f, 1e-5f);
-    ASSERT_GE(o.phase, 0.0f);
-    ASSERT_LE(o.phase, 1.0f);
-    ASSERT_GE(o.phase_velocity, 0.0f);
+    ASSERT_GE(o.prediction.phase, 0.0f);
+    ASSERT_LE(o.prediction.phase, 1.0f);
+    ASSERT_GE(o.prediction.phase_velocity, 0.0f);
   }
   // left_high_to_right_high: ends right-high (index 2 in the default model).
   EXPECT_EQ(std::string(Dims::kClassNames[2]), "right_high");
-  EXPECT_GT(out.back().class_probability[2], 0.5f);
+  EXPECT_GT(out.back().prediction.class_probability[2], 0.5f);
 }
 
 TEST(Runtime, PlainBipIsTheOneClassCaseOfTheSameCode) {
@@ -218,9 +219,9 @@ TEST(Runtime, PlainBipIsTheOneClassCaseOfTheSameCode) {
     for (int k = 0; k < BipDims::kObserved; ++k)
       y[k] = static_cast<float>(demo().observed(i, k));
     ASSERT_EQ(f->tick(y, &o), TickStatus::kUpdated);
-    ASSERT_EQ(o.class_probability[0], 1.0f);
+    ASSERT_EQ(o.prediction.class_probability[0], 1.0f);
   }
-  EXPECT_GT(o.phase, 0.5f);
+  EXPECT_GT(o.prediction.phase, 0.5f);
 }
 
 TEST(Runtime, CollapsedEnsembleStaysHealthy) {
@@ -240,7 +241,7 @@ TEST(Runtime, CollapsedEnsembleStaysHealthy) {
       y[k] = static_cast<float>(demo().observed(i, k));
     ASSERT_EQ(f->tick(y, &o), TickStatus::kUpdated) << "tick " << i;
   }
-  EXPECT_TRUE(std::isfinite(o.phase));
+  EXPECT_TRUE(std::isfinite(o.prediction.phase));
 }
 
 // A blob without ENOI (as format 1.0 wrote it) loads, and its class evidence takes R as the
@@ -264,8 +265,9 @@ TEST(Runtime, BlobWithoutEvidenceNoiseUsesR) {
   double differs = 0;
   for (std::size_t i = 0; i < oa.size(); ++i) {
     ASSERT_EQ(std::memcmp(&oa[i], &ob[i], sizeof(Filter::Output)), 0) << "tick " << i;
-    differs = std::max(differs, static_cast<double>(std::fabs(oa[i].class_probability[0] -
-                                                              od[i].class_probability[0])));
+    differs =
+        std::max(differs, static_cast<double>(std::fabs(oa[i].prediction.class_probability[0] -
+                                                        od[i].prediction.class_probability[0])));
   }
   EXPECT_GT(differs, 0.1);
 }
@@ -278,9 +280,9 @@ TEST(Runtime, ClassSmoothingBoundsTheChangePerTick) {
   auto max_step = [](const std::vector<Filter::Output>& out) {
     double m = 0;
     for (std::size_t i = 1; i < out.size(); ++i) {
-      for (std::size_t c = 0; c < out[i].class_probability.size(); ++c) {
-        m = std::max(m, static_cast<double>(std::fabs(out[i].class_probability[c] -
-                                                      out[i - 1].class_probability[c])));
+      for (std::size_t c = 0; c < out[i].prediction.class_probability.size(); ++c) {
+        m = std::max(m, static_cast<double>(std::fabs(out[i].prediction.class_probability[c] -
+                                                      out[i - 1].prediction.class_probability[c])));
       }
     }
     return m;
@@ -299,7 +301,7 @@ TEST(Runtime, ClassSmoothingBoundsTheChangePerTick) {
       max_step(sharp), max_step(smooth), a);
   EXPECT_GT(max_step(sharp), 2.0 * a);
   EXPECT_LE(max_step(smooth), a + 1e-5);
-  EXPECT_GT(smooth.back().class_probability[2], 0.9f);  // still ends right-high
+  EXPECT_GT(smooth.back().prediction.class_probability[2], 0.9f);  // still ends right-high
 }
 
 }  // namespace

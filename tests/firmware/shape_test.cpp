@@ -68,18 +68,24 @@ void expect_same_ticks(const std::uint8_t* blob, std::size_t size, const std::st
     missing += st == TickStatus::kPredictOnly ? 1 : 0;
     rejected += st == TickStatus::kRejectedNonFinite || st == TickStatus::kRejectedImplausible;
     for (int j = 0; j < Dims::kControlled; ++j) {
-      ASSERT_TRUE(same_bits(out.controlled[static_cast<std::size_t>(j)],
+      ASSERT_TRUE(same_bits(out.prediction.controlled[static_cast<std::size_t>(j)],
                             row.controlled[static_cast<std::size_t>(j)]))
           << "tick " << k << " controlled " << j;
     }
     for (int c = 0; c < Dims::kClasses; ++c) {
-      ASSERT_TRUE(same_bits(out.class_probability[static_cast<std::size_t>(c)],
+      ASSERT_TRUE(same_bits(out.prediction.class_probability[static_cast<std::size_t>(c)],
                             row.class_probability[static_cast<std::size_t>(c)]))
           << "tick " << k << " class " << c;
     }
-    ASSERT_TRUE(same_bits(out.phase, row.phase)) << "tick " << k;
-    ASSERT_TRUE(same_bits(out.phase_velocity, row.phase_velocity)) << "tick " << k;
-    ASSERT_TRUE(same_bits(out.phase_spread, row.phase_spread)) << "tick " << k;
+    ASSERT_TRUE(same_bits(out.prediction.phase, row.phase)) << "tick " << k;
+    ASSERT_TRUE(same_bits(out.prediction.phase_velocity, row.phase_velocity)) << "tick " << k;
+    ASSERT_TRUE(same_bits(out.prediction.phase_spread, row.phase_spread)) << "tick " << k;
+    for (int j = 0; j < Dims::kControlled; ++j) {
+      ASSERT_TRUE(same_bits(out.gate.command[static_cast<std::size_t>(j)],
+                            row.command[static_cast<std::size_t>(j)]))
+          << "tick " << k << " command " << j;
+    }
+    ASSERT_EQ(out.gate.state, row.gate) << "tick " << k;
   }
   EXPECT_EQ(missing, 5);
   EXPECT_EQ(rejected, 2);

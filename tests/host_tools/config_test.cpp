@@ -115,7 +115,39 @@ TEST(Config, WrittenConfigReadsBack) {
   EXPECT_EQ(back.units.controlled, "rad");
   EXPECT_EQ(back.robot.urdf, cfg.robot.urdf);
   EXPECT_EQ(back.robot.chains, cfg.robot.chains);
+  ASSERT_TRUE(back.safety.enabled);
+  EXPECT_EQ(back.safety.margin_m, cfg.safety.margin_m);
+  EXPECT_EQ(back.safety.time_to_full_speed_s, cfg.safety.time_to_full_speed_s);
+  EXPECT_EQ(back.safety.gjk_iterations, cfg.safety.gjk_iterations);
+  EXPECT_EQ(back.safety.keepout_centre, cfg.safety.keepout_centre);
+  EXPECT_EQ(back.safety.keepout_radius_m, cfg.safety.keepout_radius_m);
   EXPECT_TRUE(back.defaulted.empty());
+}
+
+TEST(Config, TheSafetySectionIsCheckedAndItsDefaultsAreTheDefaultConfigs) {
+  // Issue 21: the default config's safety section is what a bare one gives, and a malformed one
+  // is refused.
+  const bbip::test::ScratchDir dir("config_safety");
+  const Config def = load_config(bbip::host::default_config_path());
+  const Config bare = load_config(
+      write(dir,
+            "dataset: {observed: [head_x, head_y, head_z], controlled: [b]}\nsafety: {keepout: "
+            "{centre: [head_x, head_y, head_z]}}\n"));
+  ASSERT_TRUE(bare.safety.enabled);
+  EXPECT_EQ(bare.safety.margin_m, def.safety.margin_m);
+  EXPECT_EQ(bare.safety.time_to_full_speed_s, def.safety.time_to_full_speed_s);
+  EXPECT_EQ(bare.safety.gjk_iterations, def.safety.gjk_iterations);
+  EXPECT_EQ(bare.safety.keepout_radius_m, def.safety.keepout_radius_m);
+  EXPECT_FALSE(
+      load_config(write(dir, "dataset: {observed: [a], controlled: [b]}\n")).safety.enabled);
+  for (const char* bad :
+       {"safety: {margin: 0.02}\n", "safety: {gjk_iterations: 2.5}\n",
+        "safety: {keepout: {centre: [a, a]}}\n", "safety: {keepout: {centre: [a, b, c]}}\n",
+        "safety: {keepout: {centre: [a, a, a]}}\n",
+        "safety: {keepout: {centre: [a, a, a], size: 1}}\n"}) {
+    const std::string yaml = std::string("dataset: {observed: [a], controlled: [b]}\n") + bad;
+    EXPECT_THROW(load_config(write(dir, yaml)), ConfigError) << bad;
+  }
 }
 
 }  // namespace

@@ -25,6 +25,10 @@ def main():
     ap.add_argument("--command-speed", action="store_true",
                     help="results.json reports commanded joint speeds for every method, and the "
                          "demonstrated robot's stay within the URDF limits")
+    ap.add_argument("--gated", action="store_true",
+                    help="B-BIP's gated command is reported (B-BIP-gated, gate.json) and kept "
+                         "every limit and margin over the test demos, and it is not compared "
+                         "with the methods")
     a = ap.parse_args()
     errors = []
     methods = a.methods.split(",")
@@ -103,6 +107,22 @@ def main():
                               f"{cs['truth']['peak_over_limit_max']:.4f} x a URDF limit")
             if f"Commanded joint speed over the {demos} demos" not in md:
                 errors.append(f"results.md has no command speed table for the {demos} demos")
+    if a.gated:
+        g = r.get("gate")
+        if "B-BIP-gated" not in r.get("methods", {}) or g is None:
+            errors.append("no B-BIP-gated row or no gate summary")
+        else:
+            if not (g["ticks"] > 0 and g["ticks_outside_position_limits"] == 0
+                    and g["ticks_within_a_margin"] == 0
+                    and g["peak_speed_over_limit"] <= 1 + 1e-5
+                    and g["peak_acceleration_over_limit"] <= 1 + 1e-5):
+                errors.append(f"the gated command broke a limit or a margin: {g}")
+            for s in ("non_switching", "switching"):
+                paired = r.get("significance", {}).get(s, {}).get("paired_vs_B-BIP", {})
+                if "B-BIP-gated" in paired:
+                    errors.append(f"significance/{s}: B-BIP-gated is compared as a method")
+            if "| B-BIP-gated |" not in md or "B-BIP-gated is B-BIP's command" not in md:
+                errors.append("results.md does not report B-BIP-gated and the gate")
     if len(methods) > 1 and "B-BIP" in methods and "Paired with B-BIP" not in md:
         errors.append("results.md has no paired comparison with B-BIP")
     if errors:

@@ -2,11 +2,12 @@
 <!-- bbip default robot: a dual 7-DoF arm robot with the kinematics of Rethink Robotics' Baxter.
      Joint origins, axes, limits and collision cylinder sizes are taken from baxter.urdf
      (baxter_description, Copyright (c) 2013-2015 Rethink Robotics, BSD 3-clause; see LICENSE
-     beside this file). Meshes, inertias, sensors and the head are left out. Collision cylinders
+     beside this file). Meshes, inertias, sensors and the head's pan joint are left out. Collision cylinders
      that baxter.urdf hangs on fixed side links (*_upper_elbow_visual, *_upper_forearm_visual) are
      attached here to their parent arm link with the fixed transform composed into the origin.
-     The torso cylinder is NOT from baxter.urdf (it has a mesh there): it is a conservative
-     estimate added for the safety gate. -->
+     The torso, head and pedestal cylinders are NOT from baxter.urdf (it has meshes there): they
+     are conservative estimates added for the safety gate (the head at baxter.urdf's head_pan
+     origin, 0.06 0 0.686 on the torso; the pedestal below the base). -->
 <robot name="bbip_dual_arm">
   <link name="base"/>
   <link name="torso">
@@ -14,6 +15,16 @@
     <collision><origin xyz="-0.06 0 0.15" rpy="0 0 0"/><geometry><cylinder radius="0.2" length="0.6"/></geometry></collision>
   </link>
   <joint name="torso_t0" type="fixed"><parent link="base"/><child link="torso"/><origin xyz="0 0 0" rpy="0 0 0"/></joint>
+  <link name="head">
+    <!-- estimated head and screen volume (not in baxter.urdf) -->
+    <collision><origin xyz="0.03 0 0.12" rpy="0 0 0"/><geometry><cylinder radius="0.13" length="0.24"/></geometry></collision>
+  </link>
+  <joint name="head_mount" type="fixed"><parent link="torso"/><child link="head"/><origin xyz="0.06 0 0.686" rpy="0 0 0"/></joint>
+  <link name="pedestal">
+    <!-- estimated pedestal volume (not in baxter.urdf) -->
+    <collision><origin xyz="0 0 -0.6" rpy="0 0 0"/><geometry><cylinder radius="0.3" length="0.6"/></geometry></collision>
+  </link>
+  <joint name="pedestal_mount" type="fixed"><parent link="base"/><child link="pedestal"/><origin xyz="0 0 0" rpy="0 0 0"/></joint>
   <link name="left_arm_mount"/>
   <joint name="left_torso_arm_mount" type="fixed"><parent link="torso"/><child link="left_arm_mount"/><origin xyz="0.024645 0.219645 0.118588" rpy="0 0 0.7854"/></joint>
   <link name="left_upper_shoulder">

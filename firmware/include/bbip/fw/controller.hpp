@@ -1,9 +1,10 @@
 // The controller tick (DESIGN.md section 9; docs/architecture.md): one stage each, in order,
 //   1. input check (input_check.hpp): is this observation usable?
 //   2. filter (blended_filter.hpp): predict, and with a usable observation update;
-//   3. safety gate: joint limits and the arm capsules' collision check (issue 21: the stage
-//      joins here, between the filter's command and its output);
-//   4. output: the command and the tick's status and counters for the bus (the HAL, issue 22).
+//   3. safety gate (safety_gate.hpp): joint position, velocity and acceleration limits and the
+//      capsules' collision check turn the filter's prediction into the command;
+//   4. output: the command, the gate's state and the tick's status and counters for the bus (the
+//      HAL, issue 22).
 // The board application and the host's replay harness both run this, so a replay is the tick the
 // robot runs.
 #pragma once
@@ -15,6 +16,7 @@
 #include "bbip/fw/blended_filter.hpp"
 #include "bbip/fw/filter_types.hpp"
 #include "bbip/fw/input_check.hpp"
+#include "bbip/fw/safety_gate.hpp"
 
 namespace bbip::fw {
 
@@ -33,31 +35,48 @@ struct TickCounters {
   std::uint32_t state_faults = 0;
 };
 
+// One tick's outputs: the filter's prediction and the command the gate let out of it.
+template <typename Shape, typename Scalar>
+struct ControllerOutput {
+  FilterOutput<Shape, Scalar> prediction{};
+  GateOutput<Shape> gate{};  // gate.command is what goes to the joints
+};
+
 template <typename Shape, typename Scalar>
 class Controller {
  public:
   using Filter = BlendedFilter<Shape, Scalar>;
-  using Output = typename Filter::Output;
+  using Output = ControllerOutput<Shape, Scalar>;
+  using Gate = SafetyGate<Shape>;
 
   blob::Status init(const std::uint8_t* data, std::size_t size, const ControllerConfig& config) {
     config_ = config;
     counters_ = TickCounters{};
-    return filter_.init(data, size, config.filter);
+    const blob::Status st = filter_.init(data, size, config.filter);
+    if (st == blob::Status::kOk) gate_.configure(filter_.model(), filter_.model().tick_rate_hz);
+    return st;
   }
 
-  // Back to the prior (the counters keep counting).
-  void reset() { filter_.reset(); }
+  // Back to the prior (the counters keep counting); the gate starts at rest from `q_actual` (the
+  // drives' positions; null: from the next prediction).
+  void reset(const float* q_actual = nullptr) {
+    filter_.reset();
+    gate_.reset(q_actual);
+  }
 
-  // One 120 Hz tick. `observation` (observed() values, the model's order) may be null.
+  // One tick at the model's rate. `observation` (observed() values, the model's order) may be
+  // null.
   TickStatus tick(const Scalar* observation, Output* out) {
     // 1. Input check.
     const TickStatus input =
         check_observation(observation, filter_.shape().observed(), config_.input);
+    const Scalar* usable = input == TickStatus::kUpdated ? observation : nullptr;
     // 2. Filter: an observation that did not pass gives a predict-only tick.
-    TickStatus status = filter_.tick(input == TickStatus::kUpdated ? observation : nullptr, out);
+    TickStatus status = filter_.tick(usable, &out->prediction);
     if (status == TickStatus::kNotInitialised) return status;
     if (status == TickStatus::kPredictOnly) status = input;
-    // 3. Safety gate: issue 21.
+    // 3. Safety gate: the command from the prediction (the keep-out from a usable observation).
+    (void)gate_.step(out->prediction.controlled.data(), usable, &out->gate);
     // 4. Output: the status and counters go out with the command.
     count(status);
     return status;
@@ -65,6 +84,7 @@ class Controller {
 
   const TickCounters& counters() const { return counters_; }
   const Filter& filter() const { return filter_; }
+  const Gate& gate() const { return gate_; }
 
  private:
   void count(TickStatus s) {
@@ -77,6 +97,7 @@ class Controller {
   }
 
   Filter filter_;
+  Gate gate_;
   ControllerConfig config_{};
   TickCounters counters_{};
 };

@@ -8,7 +8,8 @@
 namespace bbip::fw {
 
 blob::Status default_filter_init(const ControllerConfig& config);
-// observation: 9 floats or null; controlled: 14 floats out; class_probability: 3 out.
+// observation: 9 floats or null; controlled: 14 floats out, the safety gate's command;
+// class_probability: 3 out.
 TickStatus default_filter_tick(const float* observation, float* controlled,
                                float* class_probability, float* phase);
 

@@ -112,15 +112,23 @@ struct ChainFrames {
   Pose<S> tip{};
 };
 
+// The step of every FK here: the child link frame of a revolute joint at angle q, from its
+// parent link's frame, the joint's origin and its axis.
+template <typename S>
+Pose<S> joint_child_frame(const Pose<S>& parent, const Pose<S>& origin, const Vec3<S>& axis, S q) {
+  Pose<S> joint;
+  joint.R = axis_rotation<S>(axis, q);
+  return (parent * origin) * joint;
+}
+
 template <typename S, int N>
 void forward_kinematics(const ArmChain<S, N>& chain, const Eigen::Matrix<S, N, 1>& q,
                         ChainFrames<S, N>& out) {
   out.link[0] = Pose<S>{};
   for (int i = 0; i < N; ++i) {
     const auto ui = static_cast<std::size_t>(i);
-    Pose<S> joint;
-    joint.R = axis_rotation<S>(chain.axis[ui], q(i));
-    out.link[ui + 1] = (out.link[ui] * chain.joint_origin[ui]) * joint;
+    out.link[ui + 1] =
+        joint_child_frame(out.link[ui], chain.joint_origin[ui], chain.axis[ui], q(i));
   }
   out.tip = out.link[static_cast<std::size_t>(N)] * chain.tip;
 }

@@ -23,6 +23,17 @@ struct RobotConfig {
   std::vector<std::pair<std::string, std::string>> chains;  // (root, tip)
 };
 
+// The safety model the trainer writes into the blob (section `safety`, optional; docs/safety.md).
+// Without the section a model has no safety model and the gate passes its predictions through.
+struct SafetyConfig {
+  bool enabled = false;
+  double margin_m = 0.02;                   // clearance every checked capsule pair keeps
+  double time_to_full_speed_s = 0.25;       // acceleration limit = the URDF velocity limit / this
+  int gjk_iterations = 64;                  // libccd's iteration bound per pair
+  std::vector<std::string> keepout_centre;  // three observed DoFs (x, y, z); empty = none
+  double keepout_radius_m = 0.02;  // the keep-out sphere around that centre (docs/safety.md)
+};
+
 // Trainer and filter settings (sections `basis`, `filter`, `training`; all optional). These are
 // the defaults a config gets for a key it leaves out, and the values of the default config
 // (host_tools/config/hug_default.yaml; Config.CodeDefaultsAreTheDefaultConfig).
@@ -51,6 +62,7 @@ struct Config {
   ColumnSpec columns;
   Units units;
   RobotConfig robot;
+  SafetyConfig safety;
   TrainSettings train;
   // Section `single_class` (optional; `bbip tune` writes it): the basis and noise settings of the
   // single-class baseline (BIP, `bbip train --single-class`) where they differ from B-BIP's.

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "bbip/blob/verify.hpp"
+#include "bbip/host/safety_model.hpp"
 
 namespace bbip::host {
 
@@ -38,6 +39,7 @@ struct TrainedModel {
   double tick_rate_hz = 120.0;  // the phase velocities are per tick of this rate (TICK)
   LdaModel lda;
   std::vector<std::string> metadata;  // "key=value"
+  SafetyModel safety;                 // empty: none written (a model without a gate)
 
   int classes() const { return static_cast<int>(class_names.size()); }
   int observed() const { return static_cast<int>(observed_names.size()); }
