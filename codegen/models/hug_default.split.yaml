@@ -1,5 +1,5 @@
 # bbip train split: validation demos are never trained on (bbip eval reuses this).
-model_id: 91a94d4d
+model_id: 1982b9e1
 dataset: out/hug_default
 config: hug_default.yaml
 split_seed: 1

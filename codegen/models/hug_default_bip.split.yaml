@@ -1,5 +1,5 @@
 # bbip train split: validation demos are never trained on (bbip eval reuses this).
-model_id: 8e7f5666
+model_id: 9035f64b
 dataset: out/hug_default
 config: hug_default.yaml
 split_seed: 1
