@@ -223,14 +223,7 @@ std::vector<Eigen::MatrixXd> predict_filter(Evaluation& ev, const std::string& m
     out[i] = frame_predictions(r, *ev.tests[i].demo, m == "B-BIP" ? &ev.bbip_probs[i] : nullptr);
     if (gated) {
       ev.bbip_commands[i] = frame_predictions(r, *ev.tests[i].demo, nullptr, true);
-      CommandCheck& g = ev.gate_check;
-      const CommandCheck& c = r.command_check;
-      g.worst_speed = std::max(g.worst_speed, c.worst_speed);
-      g.worst_acceleration = std::max(g.worst_acceleration, c.worst_acceleration);
-      g.outside_position_limits += c.outside_position_limits;
-      g.within_margin += c.within_margin;
-      g.changed += c.changed;
-      g.deviation_sum += c.deviation_sum;
+      ev.gate_check.add(r.command_check);
       ev.gate_ticks += static_cast<long>(r.rows.size());
       ev.gate_stopped += r.gate.braking + r.gate.held;
     }

@@ -361,12 +361,7 @@ int run_replay(const ReplayArgs& a) {
           "; peak speed %.3f, acceleration %.3f x the limits; %d ticks outside a position "
           "limit, %d within a margin",
           cc.worst_speed, cc.worst_acceleration, cc.outside_position_limits, cc.within_margin);
-      total.worst_speed = std::max(total.worst_speed, cc.worst_speed);
-      total.worst_acceleration = std::max(total.worst_acceleration, cc.worst_acceleration);
-      total.outside_position_limits += cc.outside_position_limits;
-      total.within_margin += cc.within_margin;
-      total.changed += cc.changed;
-      total.deviation_sum += cc.deviation_sum;
+      total.add(cc);
       total_ticks += static_cast<long>(r.rows.size());
       stopped += r.gate.braking + r.gate.held;
       for (const auto& row : r.rows) {

@@ -205,6 +205,15 @@ class ControllerReplay final : public ReplayEngine {
 
 }  // namespace
 
+void CommandCheck::add(const CommandCheck& o) {
+  worst_speed = std::max(worst_speed, o.worst_speed);
+  worst_acceleration = std::max(worst_acceleration, o.worst_acceleration);
+  outside_position_limits += o.outside_position_limits;
+  within_margin += o.within_margin;
+  changed += o.changed;
+  deviation_sum += o.deviation_sum;
+}
+
 SafetyAudit audit_demonstrations(const std::vector<std::uint8_t>& blob,
                                  const std::vector<const Demo*>& demos) {
   const blob::ModelView v = verify_or_throw(blob, "model");

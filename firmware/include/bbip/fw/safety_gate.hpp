@@ -337,11 +337,9 @@ class SafetyGate {
     for (int p = 0; p < pairs_; ++p) {
       const int i = pair_[p][0];
       const int k = pair_[p][1];
-      if (k == capsules_ && !head_known_) continue;  // no head seen yet: nothing to keep out
+      if (!may_touch(i, k)) continue;
       const PlacedCapsule& a = placed_[i];
       const PlacedCapsule& b = placed_[k];
-      const double reach = bound_[i] + bound_[k] + margin_;
-      if ((centre_[i] - centre_[k]).squaredNorm() > reach * reach) continue;
       ++*gjk_calls;
       const PairCheck c = check_capsules(a, b, margin_, iterations_);
       if (c == PairCheck::kClear) continue;
@@ -369,17 +367,23 @@ class SafetyGate {
     return r;
   }
 
+  // Whether placed capsules i and k can come within the margin: their enclosing spheres,
+  // inflated by it, touch (no head seen yet: nothing to keep out).
+  bool may_touch(int i, int k) const {
+    if (k == capsules_ && !head_known_) return false;
+    const double reach = bound_[i] + bound_[k] + margin_;
+    return (centre_[i] - centre_[k]).squaredNorm() <= reach * reach;
+  }
+
   // Every pair within its margin where the arms are now, with its clearance.
   void find_escapes(std::uint16_t* gjk_calls) {
     place(q_);
     for (int p = 0; p < pairs_; ++p) {
       const int i = pair_[p][0];
       const int k = pair_[p][1];
-      if (k == capsules_ && !head_known_) continue;
+      if (!may_touch(i, k)) continue;
       const PlacedCapsule& a = placed_[i];
       const PlacedCapsule& b = placed_[k];
-      const double reach = bound_[i] + bound_[k] + margin_;
-      if ((centre_[i] - centre_[k]).squaredNorm() > reach * reach) continue;
       ++*gjk_calls;
       if (check_capsules(a, b, margin_, iterations_) != PairCheck::kCollision) continue;
       escape_pair_[escapes_] = static_cast<std::int16_t>(p);

@@ -36,6 +36,9 @@ struct CommandCheck {
   int within_margin = 0;            // ticks whose command has a pair within its margin
   int changed = 0;                  // ticks where the command is not the prediction
   double deviation_sum = 0;         // over ticks, of the largest |command - prediction| of a joint
+
+  // Over several replays: the worst of the peaks, the sums of the counts.
+  void add(const CommandCheck& o);
 };
 
 struct ReplayResult {
