@@ -55,6 +55,7 @@ class ControllerReplay final : public ReplayEngine {
         vmax_.push_back(v.robot_joints(j, s::kJointVelocity));
         amax_.push_back(v.robot_joints(j, s::kJointAcceleration));
       }
+      command_.resize(lower_.size());
     }
     classes_ = strings(v.class_names, 0, v.dims.classes);
     observed_ = strings(v.dof_names, 0, v.dims.observed);
@@ -171,7 +172,7 @@ class ControllerReplay final : public ReplayEngine {
   void check_command(const fw::GateOutput<ReplayShape>& g, const float* prediction,
                      const float* observation, double period, bool first, ReplayResult* res) {
     CommandCheck& c = res->command_check;
-    std::vector<double> q(lower_.size());
+    std::vector<double>& q = command_;
     bool outside = false;
     double deviation = 0;
     for (std::size_t j = 0; j < lower_.size(); ++j) {
@@ -199,6 +200,7 @@ class ControllerReplay final : public ReplayEngine {
   std::unique_ptr<ReplayController> controller_;
   std::unique_ptr<fw::SafetyGate<ReplayShape>> checker_;  // null without a safety model
   std::vector<double> lower_, upper_, vmax_, amax_, last_velocity_;
+  std::vector<double> command_;  // check_command's joint angles, sized once
   std::string name_;
   std::vector<std::string> classes_, observed_, controlled_;
 };

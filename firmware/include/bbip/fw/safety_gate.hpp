@@ -150,7 +150,6 @@ class SafetyGate {
   bool enabled() const { return enabled_; }
   int capsules() const { return capsules_; }
   int pairs() const { return pairs_; }
-  std::uint32_t gjk_iterations() const { return iterations_; }
 
   // Forgets the commanded state: the next step starts at rest, from `q_actual` (the drives'
   // positions; null: from the next prediction, clamped to the limits).
@@ -294,9 +293,7 @@ class SafetyGate {
   }
 
   // The first pair of the model's list that comes within the margin at joint angles `q` (none:
-  // first = -1; last_check() says whether GJK found it or ran out of iterations). Bounding spheres
-  // first (a pair whose enclosing spheres, inflated by the margin, are apart is clear); GJK decides
-  // the rest.
+  // first = -1): bounding spheres first, GJK for the rest (check_pair).
   PairReport check(const double* q, std::uint16_t* gjk_calls) {
     return check_pairs(q, gjk_calls, false);
   }
@@ -304,7 +301,6 @@ class SafetyGate {
   // The capsules placed at joint angles `q` (index capsules() is the keep-out sphere).
   const PlacedCapsule& placed(int i) const { return placed_[i]; }
   const GateCounters& counters() const { return counters_; }
-  PairCheck last_check() const { return check_; }
 
  private:
   static double clamp(double x, double lo, double hi) { return x < lo ? lo : (x > hi ? hi : x); }
@@ -335,15 +331,11 @@ class SafetyGate {
     PairReport r{};
     check_ = PairCheck::kClear;
     for (int p = 0; p < pairs_; ++p) {
+      double clearance = 0.0;
+      const PairCheck c = check_pair(p, gjk_calls, &clearance);
+      if (c == PairCheck::kClear) continue;
       const int i = pair_[p][0];
       const int k = pair_[p][1];
-      if (!may_touch(i, k)) continue;
-      const PlacedCapsule& a = placed_[i];
-      const PlacedCapsule& b = placed_[k];
-      ++*gjk_calls;
-      const PairCheck c = check_capsules(a, b, margin_, iterations_);
-      if (c == PairCheck::kClear) continue;
-      const double clearance = capsule_clearance(a.a, a.b, a.radius, b.a, b.b, b.radius);
       if (escapes && c == PairCheck::kCollision) {
         bool allowed = false;
         for (int e = 0; e < escapes_ && !allowed; ++e)
@@ -367,27 +359,33 @@ class SafetyGate {
     return r;
   }
 
-  // Whether placed capsules i and k can come within the margin: their enclosing spheres,
-  // inflated by it, touch (no head seen yet: nothing to keep out).
-  bool may_touch(int i, int k) const {
-    if (k == capsules_ && !head_known_) return false;
+  // Pair p of the placed capsules: clear when their enclosing spheres, inflated by the margin,
+  // are apart (and a keep-out pair before any head was seen); else libccd's decision, with the
+  // closed-form clearance in *clearance when it is not clear.
+  PairCheck check_pair(int p, std::uint16_t* gjk_calls, double* clearance) {
+    const int i = pair_[p][0];
+    const int k = pair_[p][1];
+    if (k == capsules_ && !head_known_) return PairCheck::kClear;
     const double reach = bound_[i] + bound_[k] + margin_;
-    return (centre_[i] - centre_[k]).squaredNorm() <= reach * reach;
+    if ((centre_[i] - centre_[k]).squaredNorm() > reach * reach) return PairCheck::kClear;
+    const PlacedCapsule& a = placed_[i];
+    const PlacedCapsule& b = placed_[k];
+    ++*gjk_calls;
+    const PairCheck c = check_capsules(a, b, margin_, iterations_);
+    if (c != PairCheck::kClear) {
+      *clearance = capsule_clearance(a.a, a.b, a.radius, b.a, b.b, b.radius);
+    }
+    return c;
   }
 
   // Every pair within its margin where the arms are now, with its clearance.
   void find_escapes(std::uint16_t* gjk_calls) {
     place(q_);
     for (int p = 0; p < pairs_; ++p) {
-      const int i = pair_[p][0];
-      const int k = pair_[p][1];
-      if (!may_touch(i, k)) continue;
-      const PlacedCapsule& a = placed_[i];
-      const PlacedCapsule& b = placed_[k];
-      ++*gjk_calls;
-      if (check_capsules(a, b, margin_, iterations_) != PairCheck::kCollision) continue;
+      double clearance = 0.0;
+      if (check_pair(p, gjk_calls, &clearance) != PairCheck::kCollision) continue;
       escape_pair_[escapes_] = static_cast<std::int16_t>(p);
-      escape_clearance_[escapes_] = capsule_clearance(a.a, a.b, a.radius, b.a, b.b, b.radius);
+      escape_clearance_[escapes_] = clearance;
       ++escapes_;
     }
   }
@@ -455,7 +453,7 @@ class SafetyGate {
   PlacedCapsule placed_[kMaxCapsules + 1] = {};
   Vec3<double> centre_[kMaxCapsules + 1] = {};
   double bound_[kMaxCapsules + 1] = {};
-  PairCheck check_ = PairCheck::kClear;  // the last check()'s verdict on its offending pair
+  PairCheck check_ = PairCheck::kClear;  // the last check's verdict on its offending pair
   // Whether the arms' commanded configuration was accepted with every pair clear (else the next
   // step looks for the pairs it may move away from: escape_pair_, their clearance then).
   bool at_clear_ = false, within_ = false;
