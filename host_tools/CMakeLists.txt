@@ -30,5 +30,13 @@ target_link_libraries(bbip_replay
   PRIVATE bbip_warnings)
 target_compile_definitions(bbip_replay PRIVATE BBIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# The bus tools (bbip drive-sim, bbip mocap-play): simulated CiA 402 drives and the mocap
+# bridge on a SocketCAN interface, over the HAL and the board's protocol.
+add_library(bbip_bus_tools STATIC src/bus_tools.cpp)
+target_link_libraries(bbip_bus_tools
+  PUBLIC bbip_board bbip_hal_linux
+  PRIVATE bbip_host bbip_model_hug_default bbip_warnings)
+
 add_executable(bbip src/main.cpp)
-target_link_libraries(bbip PRIVATE bbip_host bbip_replay bbip_codegen bbip_warnings CLI11::CLI11)
+target_link_libraries(bbip PRIVATE bbip_host bbip_replay bbip_codegen bbip_bus_tools bbip_warnings
+  CLI11::CLI11)

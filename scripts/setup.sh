@@ -9,6 +9,7 @@ PACKAGES=(
   libcli11-dev libyaml-cpp-dev liburdfdom-dev liborocos-kdl-dev
   python3-numpy python3-scipy python3-matplotlib python3-sklearn python3-torch
   valgrind
+  user-mode-linux kmod iproute2 can-utils python3-can python3-canmatrix
 )
 
 missing=()

@@ -74,7 +74,27 @@ bbip_add_gtest(safety_gate_test LABELS safety SOURCES firmware/safety_gate_test.
   LIBS bbip_replay bbip_model_hug_default)
 target_include_directories(kinematics_test SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(kinematics_test PRIVATE ${orocos_kdl_LIBRARIES})
+# Issue 22 (the board application): the HAL's backends, and the state machine on an in-process
+# bus with the drive simulator's drives; the real kernel's SocketCAN in tests/can/ below.
+bbip_add_gtest(hal_test LABELS can SOURCES firmware/hal_test.cpp LIBS bbip_hal_host)
+bbip_add_gtest(board_test LABELS can SOURCES firmware/board_test.cpp
+  LIBS bbip_board bbip_bus_tools bbip_replay bbip_firmware_default bbip_hal_host)
 bbip_add_gtest(dataset_test LABELS dataset SOURCES host_tools/dataset_test.cpp)
+
+# Issue 22 on a real kernel: each bus scenario boots user-mode Linux with SocketCAN and vcan
+# (tests/can/uml.sh; DESIGN.md section 5) and runs the drive simulator, the board application
+# and the mocap player with candump capturing the bus, then check_bus.py decodes the log with
+# the DBC. They time the bus at 120 Hz, so they run alone (RUN_SERIAL); in the plain presets only
+# (ASan's shadow memory does not map inside the 512 MiB guest).
+if(NOT BBIP_SANITIZE)
+  foreach(scenario hug estop mocap_loss heartbeat back_pressure bus_off watchdog)
+    add_test(NAME can.bus_${scenario}
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/can/run_scenario.sh ${scenario}
+              ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/can/${scenario})
+    set_tests_properties(can.bus_${scenario} PROPERTIES LABELS can RUN_SERIAL TRUE TIMEOUT 180)
+  endforeach()
+endif()
+
 # Issue 20 (the learning core on other data): one set of defaults, the config's form and units.
 bbip_add_gtest(config_test LABELS data SOURCES host_tools/config_test.cpp)
 bbip_add_gtest(synth_test LABELS synth SOURCES host_tools/synth_test.cpp)

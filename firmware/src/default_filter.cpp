@@ -10,12 +10,15 @@
 
 namespace bbip::fw {
 
-using DefaultShape = ExactShape<model::hug_default::Dims>;
 template class Controller<DefaultShape, float>;
 
 namespace {
-Controller<DefaultShape, float> g_controller;  // static storage, sized at compile time
+DefaultController g_controller;  // static storage, sized at compile time
 }  // namespace
+
+DefaultController& default_controller() {
+  return g_controller;
+}
 
 blob::Status default_filter_init(const ControllerConfig& config) {
   return g_controller.init(model::hug_default::kBlob, model::hug_default::kBlobSize, config);

@@ -19,6 +19,7 @@
 #include "bbip/blob/verify.hpp"
 #include "bbip/blob/writer.hpp"
 #include "bbip/codegen/codegen.hpp"
+#include "bbip/host/bus_tools.hpp"
 #include "bbip/host/config.hpp"
 #include "bbip/host/dataset.hpp"
 #include "bbip/host/eval.hpp"
@@ -291,11 +292,13 @@ int run_codegen(const std::string& blob, const std::string& out, const std::stri
 struct ReplayArgs {
   std::string model, demo, out;
   bbip::fw::ControllerConfig controller;
+  std::vector<float> initial_joints;
 };
 
 int run_replay(const ReplayArgs& a) {
   namespace fs = std::filesystem;
   const auto engine = make_replay_engine(read_file_bytes(a.model), a.controller);
+  if (!a.initial_joints.empty()) engine->set_initial_joints(a.initial_joints);
   std::vector<fs::path> demos;
   const bool dir = fs::is_directory(a.demo);
   if (dir) {
@@ -528,8 +531,47 @@ CLI::App* add_replay(CLI::App& app, ReplayArgs& rp) {
   r->add_option("--model", rp.model, "model blob")->required();
   r->add_option("--demo", rp.demo, "a demo CSV, or a directory of them")->required();
   r->add_option("--out", rp.out, "predictions CSV (a directory when --demo is one)")->required();
+  r->add_option("--initial-joints", rp.initial_joints,
+                "the joints' positions (rad, comma-separated) the safety gate starts from, as the "
+                "board's drives report them (default: at rest at the first prediction)")
+      ->delimiter(',');
   bbip::host::add_filter_options(*r, rp.controller);
   return r;
+}
+
+CLI::App* add_drive_sim(CLI::App& app, DriveSimArgs& a) {
+  auto* c = app.add_subcommand(
+      "drive-sim", "simulated CiA 402 joint drives on a CAN interface (until SIGINT/SIGTERM)");
+  c->add_option("--can", a.can, "CAN interface (e.g. vcan0)")->required();
+  c->add_option("--nodes", a.nodes, "node ids, FIRST-LAST")->capture_default_str();
+  c->add_option("--initial-counts", a.initial_counts, "every drive's position at power-on")
+      ->capture_default_str();
+  c->add_option("--counts-per-rev", a.counts_per_rev, "encoder counts per joint revolution")
+      ->capture_default_str();
+  c->add_option("--max-speed", a.max_speed,
+                "a target step faster than this (rad/s at --tick-hz) is a following-error fault "
+                "(0: off)")
+      ->capture_default_str();
+  c->add_option("--tick-hz", a.tick_hz, "the SYNC rate for --max-speed")->capture_default_str();
+  c->add_option("--duration", a.duration_s, "stop after this many seconds (0: on a signal)");
+  c->add_option("--fault", a.faults, "NODE@SECONDS: that drive faults (EMCY 0x2310)");
+  c->add_option("--silence", a.silences,
+                "NODE@SECONDS[:SECONDS]: that drive goes silent (no heartbeat, no PDO)");
+  c->add_option("--reboot", a.reboots, "NODE@SECONDS: that drive reboots");
+  return c;
+}
+
+CLI::App* add_mocap_play(CLI::App& app, MocapPlayArgs& a) {
+  auto* c = app.add_subcommand(
+      "mocap-play", "send a demo's observed DoFs as the mocap bridge's frames at the demo's rate");
+  c->add_option("--can", a.can, "CAN interface (e.g. vcan0)")->required();
+  c->add_option("demo", a.demo, "demo CSV")->required();
+  c->add_option("--model", a.model, "the model whose observed DoFs to send (default: embedded)");
+  c->add_option("--start-delay", a.start_delay_s, "seconds before the first sample");
+  c->add_option("--pause-at", a.pause_at_s, "leave out the samples from this demo time...");
+  c->add_option("--pause-for", a.pause_for_s, "...for this many seconds (a mocap loss)");
+  c->add_option("--first-sequence", a.first_sequence, "the first sample's sequence number");
+  return c;
 }
 
 struct EvalArgs {
@@ -592,6 +634,10 @@ int main(int argc, char** argv) {
   auto* r = add_replay(app, rp);
   EvalArgs ev;
   auto* ev_cmd = add_eval(app, ev);
+  DriveSimArgs ds;
+  auto* ds_cmd = add_drive_sim(app, ds);
+  MocapPlayArgs mp;
+  auto* mp_cmd = add_mocap_play(app, mp);
 
   CLI11_PARSE(app, argc, argv);
   try {
@@ -605,6 +651,8 @@ int main(int argc, char** argv) {
     if (*in) return run_inspect(inspect_path);
     if (*cg_cmd) return run_codegen(cg.blob, cg.out, cg.name);
     if (*r) return run_replay(rp);
+    if (*ds_cmd) return run_drive_sim(ds);
+    if (*mp_cmd) return run_mocap_play(mp);
     if (*ev_cmd) {
       ev.options.figures = !ev.no_figures;
       return run_eval(ev.options);

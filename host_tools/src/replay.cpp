@@ -79,6 +79,14 @@ class ControllerReplay final : public ReplayEngine {
     return name(p.first) + " vs " + name(p.second);
   }
 
+  void set_initial_joints(const std::vector<float>& q) override {
+    if (!q.empty() && q.size() != controlled_.size()) {
+      throw std::runtime_error("--initial-joints: " + std::to_string(q.size()) + " values for " +
+                               std::to_string(controlled_.size()) + " controlled DoFs");
+    }
+    initial_ = q;
+  }
+
   ReplayResult run(const CsvTable& demo) override {
     const double rate_hz = tick_rate_hz();
     const Demo d = select_columns(demo, {observed_, {}}, "");
@@ -88,8 +96,9 @@ class ControllerReplay final : public ReplayEngine {
       truth_cols.push_back(demo.column(n));
       has_truth = has_truth && truth_cols.back() >= 0;
     }
-    controller_->reset();
-    if (checker_) checker_->reset();
+    const float* q0 = initial_.empty() ? nullptr : initial_.data();
+    controller_->reset(q0);
+    if (checker_) checker_->reset(q0);
     const fw::TickCounters before = controller_->counters();
     const fw::GateCounters gate_before = controller_->gate().counters();
     ReplayResult res;
@@ -203,6 +212,7 @@ class ControllerReplay final : public ReplayEngine {
   std::vector<double> command_;  // check_command's joint angles, sized once
   std::string name_;
   std::vector<std::string> classes_, observed_, controlled_;
+  std::vector<float> initial_;  // where the gate starts (empty: at the first prediction)
 };
 
 }  // namespace

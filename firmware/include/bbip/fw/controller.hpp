@@ -82,6 +82,25 @@ class Controller {
     return status;
   }
 
+  // A hold (the board application's, when the person's motion is lost): the command brakes to
+  // rest where the arms can stop, and stays there; the filter runs on predict-only.
+  // begin_hold() fixes the rest point (Dc values into `rest`), tick_hold() steps to it.
+  void begin_hold(float* rest) {
+    gate_.rest_point(rest);
+    gate_.forget_target();
+  }
+  TickStatus tick_hold(const float* rest, Output* out) {
+    TickStatus status = filter_.tick(nullptr, &out->prediction);
+    if (status == TickStatus::kNotInitialised) return status;
+    (void)gate_.step(rest, static_cast<const Scalar*>(nullptr), &out->gate);
+    count(status);
+    return status;
+  }
+
+  // The board's transmit queue refused joint j's command: the gate plans on from where that
+  // drive holds (SafetyGate::drive_held).
+  void drive_held(int j, float q) { gate_.drive_held(j, q); }
+
   const TickCounters& counters() const { return counters_; }
   const Filter& filter() const { return filter_; }
   const Gate& gate() const { return gate_; }

@@ -4,8 +4,17 @@
 #pragma once
 
 #include "bbip/fw/controller.hpp"
+#include "bbip/fw/shape.hpp"
+#include "bbip/model/hug_default/model_dims.hpp"
 
 namespace bbip::fw {
+
+using DefaultShape = ExactShape<model::hug_default::Dims>;
+using DefaultController = Controller<DefaultShape, float>;
+// The one controller of the default shape, in static storage (the board application runs it;
+// init it with any blob of these dimensions, or through default_filter_init with the embedded
+// one).
+DefaultController& default_controller();
 
 blob::Status default_filter_init(const ControllerConfig& config);
 // observation: 9 floats or null; controlled: 14 floats out, the safety gate's command;

@@ -292,6 +292,27 @@ class SafetyGate {
     return o.state;
   }
 
+  // Where each joint comes to rest braking at its acceleration limit from the commanded state
+  // (the current command at rest, before the first step): a hold's target. Dc values.
+  void rest_point(float* q_rest) const {
+    for (int j = 0; j < joints_; ++j) {
+      const double v = have_state_ ? v_[j] : 0.0;
+      const double stop = v == 0.0 ? 0.0 : (v < 0.0 ? -1.0 : 1.0) * braking_distance(v, amax_[j]);
+      q_rest[j] = static_cast<float>(have_state_ ? clamp(q_[j] + stop, lower_[j], upper_[j]) : 0.0);
+    }
+  }
+  // Joint j's drive did not get the last command (its frame was refused): it holds `q`, at rest,
+  // and the next step starts from there. `q` is a command this gate let out before.
+  void drive_held(int j, float q) {
+    if (j < 0 || j >= joints_ || !have_state_) return;
+    q_[j] = clamp(static_cast<double>(q), lower_[j], upper_[j]);
+    v_[j] = 0.0;
+  }
+  // The next step follows no target velocity (a new target that is not the last one moved on:
+  // a hold's fixed rest point).
+  void forget_target() { have_target_ = false; }
+  bool has_state() const { return have_state_; }
+
   // The first pair of the model's list that comes within the margin at joint angles `q` (none:
   // first = -1): bounding spheres first, GJK for the rest (check_pair).
   PairReport check(const double* q, std::uint16_t* gjk_calls) {

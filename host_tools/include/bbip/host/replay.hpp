@@ -70,6 +70,9 @@ class ReplayEngine {
   // frame's time; each tick takes the frame nearest it within half a period (a tick with none is
   // predict-only), so demos recorded at any rate, with jittered or missing timestamps, replay.
   virtual ReplayResult run(const CsvTable& demo) = 0;
+  // The gate of every run after this starts at rest at these joint positions (Dc values, rad;
+  // empty: at the first prediction), as the board's gate starts where its drives are.
+  virtual void set_initial_joints(const std::vector<float>& q) = 0;
 };
 
 // Loads `blob` into the firmware controller. Throws with the verifier's status if it does not

@@ -1,0 +1,17 @@
+# The hardware abstraction layer: the interfaces the board application runs against (CAN port,
+# clock, watchdog, log, observation source) and their backends. No firmware logic here, and no
+# Linux header outside src/linux/ and include/bbip/hal/linux/.
+#   bbip_hal        the interfaces, the candump log format, the simulated clock (no OS)
+#   bbip_hal_host   the replay backend (candump logs in and out) and the in-process bus (host code)
+#   bbip_hal_linux  SocketCAN, CLOCK_MONOTONIC, /dev/watchdog, stderr
+add_library(bbip_hal STATIC src/can.cpp)
+target_include_directories(bbip_hal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(bbip_hal PRIVATE bbip_warnings bbip_firmware_flags)
+
+add_library(bbip_hal_host STATIC src/replay_port.cpp)
+target_link_libraries(bbip_hal_host PUBLIC bbip_hal PRIVATE bbip_warnings)
+
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
+  add_library(bbip_hal_linux STATIC src/linux/socketcan.cpp src/linux/linux_clock.cpp)
+  target_link_libraries(bbip_hal_linux PUBLIC bbip_hal PRIVATE bbip_warnings bbip_firmware_flags)
+endif()

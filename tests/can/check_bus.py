@@ -1,0 +1,395 @@
+#!/usr/bin/python3
+"""Checks a candump -L log of the robot bus against the board application's promises.
+
+Every frame is decoded with the DBC (python3-can reads the log, python3-canmatrix the DBC); a
+frame the DBC does not describe fails the check. Then, by scenario:
+  hug           SYNC at the model's rate within 1 %, 14 RPDOs per SYNC, and every target position
+                of the hug equal to the gated command `bbip replay` computes for the observations
+                the firmware used (rebuilt from the log), in drive counts;
+  estop         the RPDOs of the first tick after the e-stop frame are all quick stop;
+  mocap_loss    hold within the mocap timeout of the last sample, the arms at rest, hugging
+                again on the first sample after the gap;
+  heartbeat     fault within the heartbeat timeout of the silent drive's last heartbeat, quick
+                stop to every drive from that tick;
+  back_pressure frames refused (the firmware's summary), every target that went out within the
+                joints' speed limit for the ticks since that drive's last target, no crash;
+  bus_off       fault on the bus-off error frame, start-up again after the restart.
+Prints what it measured; exit 1 when a check fails.
+  check_bus.py SCENARIO LOG --dbc DBC [--bbip BIN --model BLOB --work DIR] [--firmware-log F]
+"""
+import argparse
+import math
+import re
+import subprocess
+import sys
+import warnings
+
+warnings.filterwarnings("ignore")
+import can  # noqa: E402  (python3-can)
+import canmatrix  # noqa: E402  (python3-canmatrix)
+import canmatrix.formats  # noqa: E402
+import numpy as np  # noqa: E402
+
+TICK_HZ = 120.0
+SYNC, ESTOP, STATUS, TICK = 0x080, 0x001, 0x101, 0x102
+QUICK_STOP, ENABLE_OPERATION = 0x0002, 0x000F
+HUGGING, HOLD, FAULT, WAITING, READY = 3, 4, 6, 1, 2
+FLAG_USED, FLAG_HOLD, FLAG_OVERRUN, FLAG_RESET = 0x01, 0x02, 0x10, 0x20
+NO_SEQUENCE = 0xFFFF
+
+failures = []
+
+
+def check(ok, what):
+    print(("  ok    " if ok else "  FAIL  ") + what)
+    if not ok:
+        failures.append(what)
+
+
+def load(log, dbc):
+    db = canmatrix.formats.loadp_flat(dbc)
+    frames = []
+    unknown = {}
+    # python-can keeps only bus-error frames' error flag: the flag of every error frame comes from
+    # the log's own id field (8 hex digits with 0x20000000 set).
+    flagged = []
+    with open(log) as f:
+        for line in f:
+            if line.strip():
+                cid = line.split()[2].split("#")[0]
+                flagged.append(len(cid) == 8 and int(cid, 16) & 0x20000000 != 0)
+    for m, err in zip(can.CanutilsLogReader(log), flagged):
+        if m.is_error_frame or err:
+            frames.append((m.timestamp, "error", m.arbitration_id & 0x1FFFFFFF, None, bytes(m.data)))
+            continue
+        f = db.frame_by_id(canmatrix.ArbitrationId(m.arbitration_id))
+        if f is None or f.size != len(m.data):
+            unknown[m.arbitration_id] = unknown.get(m.arbitration_id, 0) + 1
+            continue
+        raw = {k: int(v.raw_value) for k, v in f.decode(bytes(m.data)).items()}
+        frames.append((m.timestamp, f.name, m.arbitration_id, raw, bytes(m.data)))
+    return frames, unknown
+
+
+class Ticks:
+    """The firmware's ticks as the bus shows them: SYNC, then (in one batch) that tick's RPDOs in
+    node order, STATUS and TICK. A tick starts at its SYNC, after the last tick's TICK frame, or,
+    when the transmit queue refused both of those, where the RPDOs' node order starts again. A
+    tick whose TICK frame was refused takes the index after the last one."""
+
+    def __init__(self, frames, drives=14):
+        self.ticks = []  # dicts: t_sync, index, seq, flags, state, rpdo {node: (cw, target)}
+        cur = None
+        last_node = 0
+
+        def close():
+            if cur is not None and (cur["rpdo"] or cur["index"] is not None):
+                if cur["index"] is None:
+                    cur["index"] = self.ticks[-1]["index"] + 1 if self.ticks else 0
+                    cur.setdefault("flags", 0)
+                    cur.setdefault("seq", NO_SEQUENCE)
+                self.ticks.append(cur)
+
+        def new(t):
+            return {"t_sync": t, "rpdo": {}, "rpdo_count": 0, "index": None}
+
+        for t, name, fid, raw, _ in frames:
+            if fid == SYNC and name == "SYNC":
+                if cur is not None and cur["index"] is None and cur["rpdo_count"] == 14 \
+                        and not cur.get("extra_sync"):
+                    cur["extra_sync"] = True  # the stop's latching SYNC after its RPDOs
+                    continue
+                close()
+                cur = new(t)
+                last_node = 0
+            elif cur is None:
+                continue
+            elif name.startswith("RPDO1_"):
+                node = fid - 0x200
+                if node <= last_node or cur["index"] is not None:
+                    close()
+                    cur = new(None)
+                last_node = node
+                cur["rpdo"][node] = (raw[f"RPDO{node}_Controlword"], raw[f"RPDO{node}_TargetPosition"])
+                cur["rpdo_count"] += 1
+            elif fid == STATUS:
+                cur["state"] = raw["Status_AppState"]
+            elif fid == TICK:
+                cur["index"] = raw["Tick_Slot"]
+                cur["seq"] = raw["Tick_SequenceUsed"]
+                cur["flags"] = raw["Tick_Flags"]
+        close()
+
+
+def mocap_samples(frames):
+    """sequence -> the observed values as the firmware decodes them: float32(raw) * 1e-4f."""
+    parts = {}
+    for _, name, fid, raw, _ in frames:
+        if name.startswith("MOCAP_"):
+            k = fid - 0x020
+            seq = raw[f"Mocap{k}_Sequence"]
+            vals = [raw[f"Mocap{k}_Value{j}"] for j in range(3)]
+            parts.setdefault(seq, {})[k] = vals
+    out = {}
+    unit = np.float32(1.0e-4)
+    for seq, p in parts.items():
+        vals = []
+        for k in sorted(p):
+            for r in p[k]:
+                vals.append(np.float32("nan") if r == -32768 else np.float32(r) * unit)
+        out[seq] = vals
+    return out
+
+
+def sync_rate(ticks):
+    """The SYNC grid: each tick's SYNC time against its deadline number (slot), fitted by least
+    squares; the slope is the period the firmware keeps. Also the jitter about the fit and the
+    deadlines skipped (overruns the firmware measured on this machine)."""
+    pts = [(t["index"], t["t_sync"]) for t in ticks if t["t_sync"] is not None and t.get("seq") is not None
+           and "state" in t]
+    if len(pts) < 10:
+        return 0.0, 0.0, 0, len(pts)
+    k = np.array([p[0] for p in pts], dtype=float)
+    ts = np.array([p[1] for p in pts])
+    slope, icpt = np.polyfit(k, ts - ts[0], 1)
+    resid = (ts - ts[0]) - (slope * k + icpt)
+    skipped = int(k[-1] - k[0] + 1 - len(k))
+    return 1.0 / slope, float(np.percentile(np.abs(resid), 99) * 1e3), skipped, len(pts)
+
+
+def common(frames, unknown, ticks):
+    check(not unknown, "every frame is in the DBC" +
+          (": unknown " + ", ".join(f"0x{k:03X} x{v}" for k, v in unknown.items()) if unknown else
+           f" ({len(frames)} frames)"))
+    rate, jitter, skipped, n = sync_rate(ticks)
+    print(f"  SYNC: {n} ticks on the grid at {rate:.3f} Hz, jitter p99 {jitter:.2f} ms, "
+          f"{skipped} deadlines skipped (overruns on this machine)")
+    return rate
+
+
+def scenario_hug(frames, ticks, a):
+    rate = common(frames, unknown_ids, ticks)
+    check(abs(rate - TICK_HZ) <= 0.01 * TICK_HZ, f"SYNC on a {TICK_HZ:.0f} Hz grid within 1 % ({rate:.3f} Hz)")
+    # Every tick once the drives are up (ready, hugging, hold, halted, fault, stopping).
+    running = [t for t in ticks if t.get("state") in (2, 3, 4, 5, 6, 7)]
+    bad = [t for t in running if t["rpdo_count"] != 14 or len(t["rpdo"]) != 14]
+    check(not bad, f"14 RPDOs (one per drive) in each of the {len(running)} ticks with the drives up"
+          + (f": {len(bad)} ticks differ" if bad else ""))
+    starts = [i for i, t in enumerate(ticks) if t["flags"] & FLAG_RESET]
+    check(len(starts) == 1, f"one hug started ({len(starts)})")
+    if not starts:
+        return
+    s = starts[0]
+    # The hug's ticks: from its start while hugging.
+    hug = []
+    for t in ticks[s:]:
+        if t.get("state") != HUGGING:
+            break
+        hug.append(t)
+    used = [i for i, t in enumerate(hug) if t["flags"] & FLAG_USED]
+    hug = hug[: used[-1] + 1]  # up to the last sample (the replay ends there)
+    samples = mocap_samples(frames)
+    # The capture must hold every tick of the hug: a gap in the slots the firmware did not report
+    # as an overrun, a tick without its 14 RPDOs, or a used sample with a part missing means
+    # candump lost frames, and the comparison below would misalign.
+    lost = sum(1 for p, t in zip(hug, hug[1:]) if t["index"] - p["index"] > 1
+               and not t["flags"] & FLAG_OVERRUN)
+    lost += sum(1 for t in hug if len(t["rpdo"]) != 14)
+    lost += sum(1 for t in hug if t["flags"] & FLAG_USED and len(samples.get(t["seq"], [])) < 9)
+    check(lost == 0, f"the capture holds every tick of the hug ({lost} incomplete)")
+    if lost:
+        return
+    inspect = subprocess.run([a.bbip, "inspect", a.model], capture_output=True, text=True, check=True)
+    observed = re.search(r"^\s*observed: (.*)$", inspect.stdout, re.M).group(1).split()
+    controlled = re.search(r"^\s*controlled: (.*)$", inspect.stdout, re.M).group(1).split()
+    cpr = a.counts_per_rev / 6.283185307179586
+    # Where the drives were when the hug started: the gate starts there.
+    before = ticks[s - 1]
+    q0 = [np.float32(a.initial_counts / cpr)] * len(controlled)
+    demo = f"{a.work}/observed_by_firmware.csv"
+    with open(demo, "w") as f:
+        f.write(",".join(["t"] + observed) + "\n")
+        for k, t in enumerate(hug):
+            if t["flags"] & FLAG_USED:
+                vals = samples[t["seq"]]
+                f.write(",".join([f"{k / TICK_HZ:.9f}"] + [repr(float(v)) for v in vals]) + "\n")
+    out = f"{a.work}/replay_of_firmware_inputs.csv"
+    subprocess.run([a.bbip, "replay", "--model", a.model, "--demo", demo, "--out", out,
+                    "--initial-joints", ",".join(repr(float(q)) for q in q0)],
+                   check=True, capture_output=True, text=True)
+    rows = np.genfromtxt(out, delimiter=",", names=True)
+    check(len(rows) == len(hug), f"the replay has the hug's {len(hug)} ticks ({len(rows)})")
+    worst, worst_rad, compared = 0, 0.0, 0
+    for k, t in enumerate(hug[: len(rows)]):
+        for j, name in enumerate(controlled):
+            cmd = np.float32(rows[f"cmd_{name}"][k])
+            want = math.floor(float(cmd) * cpr + 0.5)
+            got = t["rpdo"][j + 1][1]
+            worst = max(worst, abs(got - want))
+            worst_rad = max(worst_rad, abs(got / cpr - float(cmd)))
+            compared += 1
+    print(f"  hug: {len(hug)} ticks, {len(used)} with a mocap sample, {compared} targets compared")
+    check_speeds(frames, a)
+    check(worst == 0, f"every target equals the replay's gated command (largest difference "
+          f"{worst} counts, {worst_rad:.2e} rad)")
+    print(f"RESULT ticks={len(hug)} targets={compared} max_diff_counts={worst} "
+          f"sync_hz={rate:.3f} frames={len(frames)}")
+
+
+def check_speeds(frames, a):
+    """What each drive latched at each SYNC (the last RPDO before it): between two SYNCs, no
+    drive's target moves faster than its joint's limit (one count of rounding)."""
+    cpr = a.counts_per_rev / 6.283185307179586
+    limits = joint_speed_limits(a)
+    last, latched = {}, {}
+    worst = 0.0
+    for _, name, fid, raw, _ in frames:
+        if name.startswith("RPDO1_"):
+            node = fid - 0x200
+            last[node] = raw[f"RPDO{node}_TargetPosition"]
+        elif fid == SYNC and name == "SYNC":
+            for node, target in last.items():
+                if node in latched:
+                    step = max(abs(target - latched[node]) - 1, 0) / cpr * TICK_HZ
+                    worst = max(worst, step / limits[node - 1])
+                latched[node] = target
+    check(worst <= 1.0, f"every drive's latched target moves within its joint's speed limit from "
+          f"SYNC to SYNC ({worst:.3f} of the limit at most)")
+
+
+def joint_speed_limits(a):
+    """The controlled joints' velocity limits (rad/s) from the URDF, in the model's order."""
+    import xml.etree.ElementTree as ET
+    inspect = subprocess.run([a.bbip, "inspect", a.model], capture_output=True, text=True, check=True)
+    controlled = re.search(r"^\s*controlled: (.*)$", inspect.stdout, re.M).group(1).split()
+    joints = {j.get("name"): float(j.find("limit").get("velocity"))
+              for j in ET.parse(a.urdf).getroot().iter("joint") if j.find("limit") is not None}
+    return [joints[n] for n in controlled]
+
+
+def first_after(ticks, t0):
+    for i, t in enumerate(ticks):
+        if t["t_sync"] is not None and t["t_sync"] > t0:
+            return i
+    return None
+
+
+def scenario_estop(frames, ticks, a):
+    common(frames, unknown_ids, ticks)
+    te = [t for t, _, fid, raw, _ in frames if fid == ESTOP and raw["Estop_Engaged"] != 0]
+    check(bool(te), "an e-stop frame is on the bus")
+    if not te:
+        return
+    i = first_after(ticks, te[0])
+    before = ticks[i - 1]
+    check(all(cw == ENABLE_OPERATION for cw, _ in before["rpdo"].values()) and before["rpdo"],
+          "the drives were enabled before the e-stop")
+    first = ticks[i]
+    check(len(first["rpdo"]) == 14 and all(cw == QUICK_STOP for cw, _ in first["rpdo"].values()),
+          f"the first tick after the e-stop quick-stops all 14 drives "
+          f"({(first['t_sync'] - te[0]) * 1e3:.2f} ms after it)")
+    later = [t for t in ticks[i:] if t.get("state") == 5]
+    check(all(all(cw == QUICK_STOP for cw, _ in t["rpdo"].values()) for t in later),
+          f"every RPDO while halted is quick stop ({len(later)} ticks)")
+
+
+def scenario_mocap_loss(frames, ticks, a):
+    common(frames, unknown_ids, ticks)
+    holds = [i for i, t in enumerate(ticks) if t.get("state") == HOLD and ticks[i - 1].get("state") == HUGGING]
+    check(len(holds) >= 1, f"the firmware held ({len(holds)} times)")
+    if not holds:
+        return
+    h = holds[0]
+    last_used = max(i for i in range(h) if ticks[i]["flags"] & FLAG_USED)
+    gap = (ticks[h]["t_sync"] - ticks[last_used]["t_sync"]) * 1e3
+    check(gap <= a.mocap_timeout_ms + 1e3 / TICK_HZ + 1.0,
+          f"hold {gap:.1f} ms after the last sample (timeout {a.mocap_timeout_ms:.0f} ms)")
+    back = next((i for i in range(h, len(ticks)) if ticks[i]["flags"] & FLAG_USED), None)
+    check(back is not None and ticks[back].get("state") == HUGGING,
+          "hugging again on the first sample after the gap")
+    if back is None:
+        return
+    held = ticks[h:back]
+    tail = held[-12:]
+    at_rest = all(t["rpdo"] == tail[0]["rpdo"] for t in tail)
+    check(at_rest, f"the arms at rest before the person came back ({len(held)} ticks held)")
+
+
+def scenario_heartbeat(frames, ticks, a):
+    common(frames, unknown_ids, ticks)
+    node = a.node
+    hb = [t for t, _, fid, _, _ in frames if fid == 0x700 + node]
+    faults = [i for i, t in enumerate(ticks) if t.get("state") == FAULT]
+    check(bool(faults), "the firmware faulted")
+    if not faults:
+        return
+    f = faults[0]
+    last = max(t for t in hb if t < ticks[f]["t_sync"])
+    gap = (ticks[f]["t_sync"] - last) * 1e3
+    check(gap <= a.heartbeat_timeout_ms + 2e3 / TICK_HZ,
+          f"fault {gap:.1f} ms after node {node}'s last heartbeat (timeout {a.heartbeat_timeout_ms:.0f} ms)")
+    check(all(cw == QUICK_STOP for cw, _ in ticks[f]["rpdo"].values()) and len(ticks[f]["rpdo"]) == 14,
+          "quick stop to every drive in the fault's tick")
+    if a.expect_recovery:
+        rec = [i for i in range(f, len(ticks)) if ticks[i].get("state") == READY]
+        check(bool(rec), "ready again after the drive came back")
+
+
+def scenario_back_pressure(frames, ticks, a):
+    common(frames, unknown_ids, ticks)
+    text = open(a.firmware_log).read() if a.firmware_log else ""
+    m = re.search(r"(\d+) refused by the queue on (\d+) ticks", text)
+    refused = int(m.group(1)) if m else 0
+    check(refused > 0, f"the transmit queue refused frames ({refused}, on {m.group(2) if m else 0} ticks)")
+    check("ticks," in text, "the firmware ran to its summary (no crash)")
+    check_speeds(frames, a)
+
+
+def scenario_bus_off(frames, ticks, a):
+    common(frames, unknown_ids, ticks)
+    off = [t for t, kind, fid, _, _ in frames if kind == "error" and fid & 0x40]
+    check(bool(off), "a bus-off error frame is on the bus")
+    if not off:
+        return
+    i = first_after(ticks, off[0])
+    states = [t.get("state") for t in ticks[i:]]
+    check(FAULT in states[:2], "fault in the tick after bus-off")
+    check(READY in states, "ready again after the restart")
+
+
+unknown_ids = {}
+
+
+def main():
+    global unknown_ids
+    p = argparse.ArgumentParser()
+    p.add_argument("scenario")
+    p.add_argument("log")
+    p.add_argument("--dbc", required=True)
+    p.add_argument("--bbip")
+    p.add_argument("--model")
+    p.add_argument("--work", default="/tmp")
+    p.add_argument("--counts-per-rev", type=float, default=524288.0)
+    p.add_argument("--initial-counts", type=int, default=0)
+    p.add_argument("--mocap-timeout-ms", type=float, default=250.0)
+    p.add_argument("--heartbeat-timeout-ms", type=float, default=200.0)
+    p.add_argument("--node", type=int, default=5)
+    p.add_argument("--expect-recovery", action="store_true")
+    p.add_argument("--firmware-log")
+    p.add_argument("--urdf")
+    a = p.parse_args()
+    frames, unknown_ids = load(a.log, a.dbc)
+    ticks = Ticks(frames).ticks
+    print(f"check_bus {a.scenario}: {a.log}, {len(frames)} frames, {len(ticks)} ticks")
+    {"hug": scenario_hug, "estop": scenario_estop, "mocap_loss": scenario_mocap_loss,
+     "heartbeat": scenario_heartbeat, "back_pressure": scenario_back_pressure,
+     "bus_off": scenario_bus_off}[a.scenario](frames, ticks, a)
+    if failures:
+        print(f"check_bus {a.scenario}: {len(failures)} check(s) failed")
+        return 1
+    print(f"check_bus {a.scenario}: all checks passed")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
