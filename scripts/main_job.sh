@@ -18,3 +18,11 @@ mkdir -p "$OUT"
 # The same hug through plain BIP (one class: the paper's baseline), for comparison.
 "$BBIP" train --data "$DATA" --out "$OUT/model_bip.blob" --single-class >/dev/null
 "$BBIP" replay --model "$OUT/model_bip.blob" --demo "$DEMO" --out "$OUT/replay_switching_bip.csv"
+# The same hug through the board application: bbip-firmware with the trained model drives 14
+# simulated CiA 402 drives over SocketCAN (a vcan bus inside user-mode Linux here; natively with
+# BBIP_NATIVE_CAN=1 on a CAN-enabled Linux), candump captures the bus, and the targets the drives
+# received are checked against the replay's gated commands (docs/board.md).
+echo "bbip board: the switching hug through bbip-firmware on a vcan bus, 14 simulated CiA 402 drives"
+SRC=$(cd "$(dirname "$0")/.." && pwd)
+"$SRC/tests/can/run_scenario.sh" --summary --model "$OUT/model.blob" --demo "$DEMO" hug \
+  "$(dirname "$BBIP")" "$SRC" "$OUT/board" 2>&1 | grep -v "is not supported$"

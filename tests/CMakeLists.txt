@@ -86,6 +86,13 @@ bbip_add_gtest(dataset_test LABELS dataset SOURCES host_tools/dataset_test.cpp)
 # and the mocap player with candump capturing the bus, then check_bus.py decodes the log with
 # the DBC. They time the bus at 120 Hz, so they run alone (RUN_SERIAL); in the plain presets only
 # (ASan's shadow memory does not map inside the 512 MiB guest).
+# The DBC against the protocol's encoders: one frame of each kind, decoded with canmatrix.
+add_executable(protocol_frames firmware/protocol_frames.cpp)
+target_link_libraries(protocol_frames PRIVATE bbip_board bbip_warnings)
+add_test(NAME can.dbc_frames
+  COMMAND sh -c "$<TARGET_FILE:protocol_frames> > protocol_frames.txt && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/can/check_bus.py dbc protocol_frames.txt --dbc ${PROJECT_SOURCE_DIR}/firmware/board/bbip.dbc"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(can.dbc_frames PROPERTIES LABELS can)
 if(NOT BBIP_SANITIZE)
   foreach(scenario hug estop mocap_loss heartbeat back_pressure bus_off watchdog)
     add_test(NAME can.bus_${scenario}

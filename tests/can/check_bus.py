@@ -40,8 +40,21 @@ NO_SEQUENCE = 0xFFFF
 failures = []
 
 
+QUIET = False  # --summary: only failures and the summary
+
+
+def say(text):
+    if not QUIET:
+        print(text)
+
+
+checks_run = [0]
+
+
 def check(ok, what):
-    print(("  ok    " if ok else "  FAIL  ") + what)
+    checks_run[0] += 1
+    if not ok or not QUIET:
+        print(("  ok    " if ok else "  FAIL  ") + what)
     if not ok:
         failures.append(what)
 
@@ -162,8 +175,9 @@ def common(frames, unknown, ticks):
           (": unknown " + ", ".join(f"0x{k:03X} x{v}" for k, v in unknown.items()) if unknown else
            f" ({len(frames)} frames)"))
     rate, jitter, skipped, n = sync_rate(ticks)
-    print(f"  SYNC: {n} ticks on the grid at {rate:.3f} Hz, jitter p99 {jitter:.2f} ms, "
-          f"{skipped} deadlines skipped (overruns on this machine)")
+    say(f"  SYNC: {n} ticks on the grid at {rate:.3f} Hz, jitter p99 {jitter:.2f} ms, "
+        f"{skipped} deadlines skipped (overruns on this machine)")
+    common.sync = (n, rate, jitter, skipped)
     return rate
 
 
@@ -228,12 +242,23 @@ def scenario_hug(frames, ticks, a):
             worst = max(worst, abs(got - want))
             worst_rad = max(worst_rad, abs(got / cpr - float(cmd)))
             compared += 1
-    print(f"  hug: {len(hug)} ticks, {len(used)} with a mocap sample, {compared} targets compared")
+    say(f"  hug: {len(hug)} ticks, {len(used)} with a mocap sample, {compared} targets compared")
     check_speeds(frames, a)
     check(worst == 0, f"every target equals the replay's gated command (largest difference "
           f"{worst} counts, {worst_rad:.2e} rad)")
-    print(f"RESULT ticks={len(hug)} targets={compared} max_diff_counts={worst} "
-          f"sync_hz={rate:.3f} frames={len(frames)}")
+    n, rate, jitter, skipped = common.sync
+    fw = open(a.firmware_log).read() if a.firmware_log else ""
+    m = re.search(r"(\d+) ticks, (\d+) overruns .*?(\d+) hugs, (\d+) samples used", fw)
+    t = re.search(r"tick time mean ([0-9.]+) ms, max ([0-9.]+) ms", fw)
+    if QUIET and m and t:
+        print(f"  firmware: {m.group(1)} ticks, {m.group(2)} overruns, tick time mean {t.group(1)} ms, "
+              f"max {t.group(2)} ms; {m.group(3)} hug, {m.group(4)} mocap samples used")
+        print(f"  bus: {len(frames)} frames captured (the drives' TPDOs left out); SYNC on a "
+              f"{rate:.3f} Hz grid, jitter p99 {jitter:.2f} ms")
+        print(f"  drives: {compared} targets in the hug's {len(hug)} ticks; largest difference from "
+              f"bbip replay's gated commands {worst} counts ({worst_rad:.1e} rad, the counts' rounding)")
+    say(f"RESULT ticks={len(hug)} targets={compared} max_diff_counts={worst} "
+        f"sync_hz={rate:.3f} frames={len(frames)}")
 
 
 def check_speeds(frames, a):
@@ -357,12 +382,28 @@ def scenario_bus_off(frames, ticks, a):
     check(READY in states, "ready again after the restart")
 
 
+def check_dbc(path, dbc):
+    """Lines of 'candump line | Signal=raw ...' (tests/firmware/protocol_frames.cpp): each frame
+    decodes by the DBC to exactly those raw values."""
+    import tempfile
+    lines = [l.rstrip("\n").split(" | ") for l in open(path) if l.strip()]
+    with tempfile.NamedTemporaryFile("w", suffix=".log", delete=False) as f:
+        for frame, _ in lines:
+            f.write(frame + "\n")
+    frames, unknown = load(f.name, dbc)
+    check(not unknown and len(frames) == len(lines), f"{len(lines)} frames, every one in the DBC")
+    for (frame, expect), (_, name, _, raw, _) in zip(lines, frames):
+        want = {k: int(v) for k, v in (e.split("=") for e in expect.split())}
+        check(raw == want, f"{name}: {want if raw == want else raw}")
+
+
 unknown_ids = {}
 
 
 def main():
     global unknown_ids
     p = argparse.ArgumentParser()
+    p.add_argument("--summary", action="store_true", help="only failures and a summary")
     p.add_argument("scenario")
     p.add_argument("log")
     p.add_argument("--dbc", required=True)
@@ -378,16 +419,22 @@ def main():
     p.add_argument("--firmware-log")
     p.add_argument("--urdf")
     a = p.parse_args()
+    global QUIET
+    QUIET = a.summary
+    if a.scenario == "dbc":
+        check_dbc(a.log, a.dbc)
+        print(f"check_bus dbc: {len(failures)} check(s) failed" if failures else "check_bus dbc: all checks passed")
+        return 1 if failures else 0
     frames, unknown_ids = load(a.log, a.dbc)
     ticks = Ticks(frames).ticks
-    print(f"check_bus {a.scenario}: {a.log}, {len(frames)} frames, {len(ticks)} ticks")
+    say(f"check_bus {a.scenario}: {a.log}, {len(frames)} frames, {len(ticks)} ticks")
     {"hug": scenario_hug, "estop": scenario_estop, "mocap_loss": scenario_mocap_loss,
      "heartbeat": scenario_heartbeat, "back_pressure": scenario_back_pressure,
      "bus_off": scenario_bus_off}[a.scenario](frames, ticks, a)
     if failures:
         print(f"check_bus {a.scenario}: {len(failures)} check(s) failed")
         return 1
-    print(f"check_bus {a.scenario}: all checks passed")
+    print(f"  checks: all {checks_run[0]} passed" if QUIET else f"check_bus {a.scenario}: all checks passed")
     return 0
 
 

@@ -1,13 +1,27 @@
 #!/usr/bin/env bash
 # A `can` test: one bus scenario on a real kernel's SocketCAN (user-mode Linux here, see uml.sh),
 # then check_bus.py on the captured log.
-#   run_scenario.sh SCENARIO BIN_DIR SOURCE_DIR OUT_DIR
+#   run_scenario.sh [--summary] [--model BLOB] [--demo CSV] SCENARIO BIN_DIR SOURCE_DIR OUT_DIR
+# --summary: the main job's few lines instead of every log and check. --model: the firmware
+# runs this blob (of the default model's dimensions) instead of its embedded one.
 set -euo pipefail
-SCENARIO=$1 BIN=$2 SRC=$3 OUT=$4
-rm -rf "$OUT" && mkdir -p "$OUT"
-DEMO=$SRC/tests/golden/left_high_to_right_high_s01_d01.csv
-"$SRC/tests/can/uml.sh" "$SRC/tests/can/scenario_inner.sh" "$SCENARIO" "$BIN" "$DEMO" "$OUT"
-for f in firmware drive_sim mocap; do sed "s/^/  $f: /" "$OUT/$f.log"; done
+SUMMARY="" MODEL="" DEMO=""
+while [ $# -gt 4 ]; do
+  case "$1" in
+    --summary) SUMMARY=--summary; shift ;;
+    --model) MODEL=$2; shift 2 ;;
+    --demo) DEMO=$2; shift 2 ;;
+    *) echo "run_scenario.sh: unknown option $1" >&2; exit 2 ;;
+  esac
+done
+SCENARIO=$1 BIN=$(cd "$2" && pwd) SRC=$(cd "$3" && pwd) OUT=$4
+rm -rf "$OUT" && mkdir -p "$OUT" && OUT=$(cd "$OUT" && pwd)
+DEMO=$(realpath "${DEMO:-$SRC/tests/golden/left_high_to_right_high_s01_d01.csv}")
+if [ -n "$MODEL" ]; then MODEL=$(realpath "$MODEL"); fi
+"$SRC/tests/can/uml.sh" "$SRC/tests/can/scenario_inner.sh" "$SCENARIO" "$BIN" "$DEMO" "$OUT" "$MODEL"
+if [ -z "$SUMMARY" ]; then
+  for f in firmware drive_sim mocap; do sed "s/^/  $f: /" "$OUT/$f.log"; done
+fi
 case "$SCENARIO" in
   watchdog)
     # softdog (soft_noboot) logs its expiry instead of rebooting: once, while the firmware was
@@ -18,8 +32,8 @@ case "$SCENARIO" in
     [ "$n" -ge 1 ] || { echo "FAIL: the stopped firmware did not let the watchdog expire"; exit 1; }
     exit 0 ;;
 esac
-exec /usr/bin/python3 "$SRC/tests/can/check_bus.py" "$SCENARIO" "$OUT/bus.log" \
+exec /usr/bin/python3 "$SRC/tests/can/check_bus.py" $SUMMARY "$SCENARIO" "$OUT/bus.log" \
   --dbc "$SRC/firmware/board/bbip.dbc" --bbip "$BIN/bbip" \
-  --model "$SRC/codegen/models/hug_default.blob" --work "$OUT" --firmware-log "$OUT/firmware.log" \
+  --model "${MODEL:-$SRC/codegen/models/hug_default.blob}" --work "$OUT" --firmware-log "$OUT/firmware.log" \
   --urdf "$SRC/host_tools/robots/bbip_dual_arm/robot.urdf" \
   --expect-recovery

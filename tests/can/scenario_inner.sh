@@ -2,21 +2,22 @@
 # One bus scenario, run inside user-mode Linux by run_scenario.sh (or natively on a CAN-enabled
 # Linux): candump -L captures vcan0 while the drive simulator, the board application and the
 # mocap player run a switching hug, with the scenario's fault on top.
-#   scenario_inner.sh SCENARIO BIN_DIR DEMO OUT_DIR
+#   scenario_inner.sh SCENARIO BIN_DIR DEMO OUT_DIR [MODEL]
 set -u
-SCENARIO=$1 BIN=$2 DEMO=$3 OUT=$4
+SCENARIO=$1 BIN=$2 DEMO=$3 OUT=$4 MODEL=${5:-}
 M=/usr/lib/uml/modules/$(uname -r)/kernel
 DRIVE_ARGS="" FW_ARGS="" MOCAP_ARGS=""
+if [ -n "$MODEL" ]; then FW_ARGS="--model $MODEL" MOCAP_ARGS="--model $MODEL"; fi
 case "$SCENARIO" in
   heartbeat) DRIVE_ARGS="--silence 5@3.5:1.5" ;;
-  mocap_loss) MOCAP_ARGS="--pause-at 1.5 --pause-for 1.0" ;;
+  mocap_loss) MOCAP_ARGS="$MOCAP_ARGS --pause-at 1.5 --pause-for 1.0" ;;
   back_pressure) insmod $M/net/sched/sch_tbf.ko || exit 1 ;;
   watchdog)
     insmod $M/drivers/watchdog/softdog.ko soft_noboot=1 soft_margin=1 || exit 1
     # UML's own harddog holds /dev/watchdog (and cannot be opened here); softdog is the one in
     # /sys/class/watchdog.
     WD=/dev/$(ls /sys/class/watchdog | head -1)
-    FW_ARGS="--watchdog $WD --watchdog-timeout 1" ;;
+    FW_ARGS="$FW_ARGS --watchdog $WD --watchdog-timeout 1" ;;
 esac
 # Priorities: the firmware first (--realtime: SCHED_FIFO 80), then the simulated drives (FIFO
 # 60) and the mocap bridge (FIFO 50), which so read each tick's frames in one batch after the
