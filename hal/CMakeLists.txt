@@ -3,7 +3,8 @@
 # Linux header outside src/linux/ and include/bbip/hal/linux/.
 #   bbip_hal        the interfaces, the candump log format, the simulated clock (no OS)
 #   bbip_hal_host   the replay backend (candump logs in and out) and the in-process bus (host code)
-#   bbip_hal_linux  SocketCAN, CLOCK_MONOTONIC, /dev/watchdog, stderr
+#   bbip_hal_linux  SocketCAN, CLOCK_MONOTONIC, /dev/watchdog, stderr (bbip_hal_linux_host: the
+#                   same for host code)
 add_library(bbip_hal STATIC src/can.cpp)
 target_include_directories(bbip_hal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(bbip_hal PRIVATE bbip_warnings bbip_firmware_flags)
@@ -11,7 +12,12 @@ target_link_libraries(bbip_hal PRIVATE bbip_warnings bbip_firmware_flags)
 add_library(bbip_hal_host STATIC src/replay_port.cpp)
 target_link_libraries(bbip_hal_host PUBLIC bbip_hal PRIVATE bbip_warnings)
 
+# The Linux backends twice: with the firmware's flags for bbip-firmware, and with RTTI for the
+# host tools (UBSan's vptr check needs the classes' type information where host code uses them).
 if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
-  add_library(bbip_hal_linux STATIC src/linux/socketcan.cpp src/linux/linux_clock.cpp)
+  set(BBIP_HAL_LINUX_SOURCES src/linux/socketcan.cpp src/linux/linux_clock.cpp)
+  add_library(bbip_hal_linux STATIC ${BBIP_HAL_LINUX_SOURCES})
   target_link_libraries(bbip_hal_linux PUBLIC bbip_hal PRIVATE bbip_warnings bbip_firmware_flags)
+  add_library(bbip_hal_linux_host STATIC ${BBIP_HAL_LINUX_SOURCES})
+  target_link_libraries(bbip_hal_linux_host PUBLIC bbip_hal PRIVATE bbip_warnings)
 endif()

@@ -34,7 +34,7 @@ target_compile_definitions(bbip_replay PRIVATE BBIP_SOURCE_DIR="${PROJECT_SOURCE
 # bridge on a SocketCAN interface, over the HAL and the board's protocol.
 add_library(bbip_bus_tools STATIC src/bus_tools.cpp)
 target_link_libraries(bbip_bus_tools
-  PUBLIC bbip_board bbip_hal_linux
+  PUBLIC bbip_board bbip_hal_linux_host
   PRIVATE bbip_host bbip_model_hug_default bbip_warnings)
 
 add_executable(bbip src/main.cpp)

@@ -116,7 +116,7 @@ bool parse_candump(const char* line, CanFrame* f, char* interface, std::size_t i
   ++p;
   std::uint32_t id = 0;
   int id_digits = 0;
-  for (int v; (v = hex_value(*p)) >= 0 && id_digits < 8; ++p, ++id_digits)
+  for (int v = 0; (v = hex_value(*p)) >= 0 && id_digits < 8; ++p, ++id_digits)
     id = (id << 4) | static_cast<std::uint32_t>(v);
   if (*p != '#' || (id_digits != 3 && id_digits != 8)) return false;
   ++p;

@@ -198,11 +198,18 @@ DriveEvent parse_drive_event(const std::string& what, const std::string& spec) {
 }
 
 int run_drive_sim(const DriveSimArgs& a) {
-  int first = 1, last = 14;
-  if (std::sscanf(a.nodes.c_str(), "%d-%d", &first, &last) != 2 || first < 1 || last > 127 ||
-      last < first) {
-    throw std::runtime_error("--nodes " + a.nodes + ": want FIRST-LAST within 1-127");
+  int first = 0, last = 0;
+  try {
+    const auto dash = a.nodes.find('-');
+    std::size_t end1 = 0, end2 = 0;
+    first = std::stoi(a.nodes.substr(0, dash), &end1);
+    last = std::stoi(a.nodes.substr(dash + 1), &end2);
+    if (dash == std::string::npos || end1 != dash || end2 != a.nodes.size() - dash - 1) first = 0;
+  } catch (const std::exception&) {
+    first = 0;
   }
+  if (first < 1 || last > 127 || last < first)
+    throw std::runtime_error("--nodes " + a.nodes + ": want FIRST-LAST within 1-127");
   std::vector<DriveEvent> events;
   for (const auto& s : a.faults)
     events.push_back(parse_drive_event("fault", s));

@@ -99,7 +99,7 @@ int main(int argc, char** argv) {
   bbip::hal::StderrLog log;
   // The model: the embedded default, or a file of the same dimensions.
   bbip::fw::DefaultController& ctrl = bbip::fw::default_controller();
-  bbip::blob::Status st;
+  bbip::blob::Status st = bbip::blob::Status::kOk;
   if (model == nullptr) {
     st = ctrl.init(bbip::model::hug_default::kBlob, bbip::model::hug_default::kBlobSize,
                    bbip::fw::ControllerConfig{});

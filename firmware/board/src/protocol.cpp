@@ -234,13 +234,14 @@ CanFrame mocap_part(std::uint16_t seq, int part, const float* values, int count)
   for (int k = 0; k < 3; ++k) {
     const int i = 3 * part + k;
     const std::int16_t raw = i < count ? mocap_raw(values[i]) : kMocapLost;
-    put16(f.data + 2 + 2 * k, static_cast<std::uint16_t>(raw));
+    put16(f.data + 2 + static_cast<std::ptrdiff_t>(2 * k), static_cast<std::uint16_t>(raw));
   }
   return f;
 }
 
 float mocap_value(const CanFrame& f, int i) {
-  const auto raw = static_cast<std::int16_t>(get16(f.data + 2 + 2 * i));
+  const auto raw =
+      static_cast<std::int16_t>(get16(f.data + 2 + static_cast<std::ptrdiff_t>(2 * i)));
   if (raw == kMocapLost) return std::numeric_limits<float>::quiet_NaN();
   return static_cast<float>(raw) * kMocapUnitM;
 }

@@ -191,11 +191,11 @@ bool SocketCanPort::refill() {
     for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
       if (c->cmsg_level != SOL_SOCKET) continue;
       if (c->cmsg_type == SO_TIMESTAMPNS) {
-        timespec ts;
+        timespec ts{};
         std::memcpy(&ts, CMSG_DATA(c), sizeof ts);
         r.timestamp_ns = static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
       } else if (c->cmsg_type == SO_RXQ_OVFL) {
-        std::uint32_t drops;
+        std::uint32_t drops = 0;
         std::memcpy(&drops, CMSG_DATA(c), sizeof drops);
         counters_.rx_dropped += drops - kernel_drops_;
         kernel_drops_ = drops;

@@ -3,8 +3,8 @@
 //   2. filter (blended_filter.hpp): predict, and with a usable observation update;
 //   3. safety gate (safety_gate.hpp): joint position, velocity and acceleration limits and the
 //      capsules' collision check turn the filter's prediction into the command;
-//   4. output: the command, the gate's state and the tick's status and counters for the bus (the
-//      HAL, issue 22).
+//   4. output: the command, the gate's state and the tick's status and counters for the bus
+//      (firmware/board/include/bbip/board/board_app.hpp sends them).
 // The board application and the host's replay harness both run this, so a replay is the tick the
 // robot runs.
 #pragma once

@@ -12,6 +12,7 @@
 // No heap, no exceptions, every loop bounded.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 
@@ -120,7 +121,7 @@ class BoardApp {
     (void)ctrl_->tick(nullptr, &out_);
     ctrl_->reset();
     out_ = typename Ctrl::Output{};
-    period_ns_ = static_cast<std::int64_t>(1.0e9 / static_cast<double>(v.tick_rate_hz) + 0.5);
+    period_ns_ = std::llround(1.0e9 / static_cast<double>(v.tick_rate_hz));
     mocap_.configure(observed_);
     next_ns_ = clock_->now_ns();
     start_ns_ = next_ns_;
@@ -735,7 +736,7 @@ class BoardApp {
   std::int32_t target_[kMaxDrives] = {};
   std::int32_t delivered_[kMaxDrives] = {};  // the last target each drive got
   std::int32_t latched_[kMaxDrives] = {};    // the target each drive latched at the last SYNC
-  int rpdo_index_[kMaxDrives];               // this tick's RPDO in pending_ (-1: none)
+  int rpdo_index_[kMaxDrives] = {};          // this tick's RPDO in pending_ (-1: none)
   std::uint16_t controlword_[kMaxDrives] = {};
   float obs_[kMaxObserved > 0 ? kMaxObserved : 1] = {};
   float rest_[kMaxDrives] = {};
