@@ -10,6 +10,8 @@ PACKAGES=(
   python3-numpy python3-scipy python3-matplotlib python3-sklearn python3-torch
   valgrind
   user-mode-linux kmod iproute2 can-utils python3-can python3-canmatrix
+  g++-aarch64-linux-gnu qemu-user libc6-dev:arm64 libccd-dev:arm64 libgtest-dev:arm64
+  libgmock-dev:arm64
 )
 
 missing=()
@@ -26,5 +28,7 @@ SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 echo "setup: installing ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
+# The aarch64 preset's libraries come from Debian's arm64 packages (multiarch).
+if ! dpkg --print-foreign-architectures | grep -qx arm64; then $SUDO dpkg --add-architecture arm64; fi
 $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

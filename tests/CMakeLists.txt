@@ -25,6 +25,20 @@ if(NOT BBIP_SANITIZE)
   gtest_discover_tests(alloc_test PROPERTIES LABELS runtime DISCOVERY_TIMEOUT 60)
 endif()
 
+# Issue 22: the HAL's portable backends (the candump format, the replay port, the in-process bus).
+add_executable(hal_test firmware/hal_test.cpp)
+target_link_libraries(hal_test PRIVATE bbip_hal_host bbip_warnings GTest::gtest_main)
+gtest_discover_tests(hal_test PROPERTIES LABELS can DISCOVERY_TIMEOUT 60)
+
+# The golden replay's hash, the same on every target (x86-64 here, aarch64 under qemu): the
+# firmware's output is bit-identical across them (DESIGN.md section 5).
+add_executable(golden_hash firmware/golden_hash.cpp)
+target_link_libraries(golden_hash PRIVATE bbip_firmware_default bbip_warnings)
+add_test(NAME runtime.golden_hash
+  COMMAND golden_hash ${PROJECT_SOURCE_DIR}/tests/golden/left_high_to_right_high_s01_d01.csv
+          ${PROJECT_SOURCE_DIR}/tests/golden/golden_replay.hash)
+set_tests_properties(runtime.golden_hash PROPERTIES LABELS "runtime;timing")
+
 # The firmware library must not reference any allocator: nm over the default firmware filter,
 # the verifier and the model data (DESIGN.md section 5).
 add_test(NAME firmware.no_allocator_symbols
@@ -74,9 +88,8 @@ bbip_add_gtest(safety_gate_test LABELS safety SOURCES firmware/safety_gate_test.
   LIBS bbip_replay bbip_model_hug_default)
 target_include_directories(kinematics_test SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(kinematics_test PRIVATE ${orocos_kdl_LIBRARIES})
-# Issue 22 (the board application): the HAL's backends, and the state machine on an in-process
-# bus with the drive simulator's drives; the real kernel's SocketCAN in tests/can/ below.
-bbip_add_gtest(hal_test LABELS can SOURCES firmware/hal_test.cpp LIBS bbip_hal_host)
+# Issue 22 (the board application): the state machine on an in-process bus with the drive
+# simulator's drives; the real kernel's SocketCAN in tests/can/ below.
 bbip_add_gtest(board_test LABELS can SOURCES firmware/board_test.cpp
   LIBS bbip_board bbip_bus_tools bbip_replay bbip_firmware_default bbip_hal_host)
 bbip_add_gtest(dataset_test LABELS dataset SOURCES host_tools/dataset_test.cpp)
