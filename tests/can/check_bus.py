@@ -224,8 +224,10 @@ def scenario_hug(frames, ticks, a):
     with open(demo, "w") as f:
         f.write(",".join(["t"] + observed) + "\n")
         for k, t in enumerate(hug):
-            if t["flags"] & FLAG_USED:
-                vals = samples[t["seq"]]
+            vals = samples[t["seq"]] if t["flags"] & FLAG_USED else None
+            # A sample with a lost value is a tick the firmware's input check turned down: no row
+            # (the replay's tick without a frame is the same predict-only tick).
+            if vals is not None and all(np.isfinite(vals)):
                 f.write(",".join([f"{k / TICK_HZ:.9f}"] + [repr(float(v)) for v in vals]) + "\n")
     out = f"{a.work}/replay_of_firmware_inputs.csv"
     subprocess.run([a.bbip, "replay", "--model", a.model, "--demo", demo, "--out", out,

@@ -244,6 +244,25 @@ TEST(Board, MocapLossHoldsAtRestAndResumes) {
   EXPECT_EQ(rig.app.state(), AppState::kHugging);
 }
 
+// Samples keep coming but with a marker lost (NaN on the bus): the input check turns each down,
+// and the person counts as unseen: hold after the same 250 ms.
+TEST(Board, LostMarkersCountAsMocapLoss) {
+  Rig rig;
+  const auto samples = demo_samples();
+  start_hug(rig, samples, 60);
+  int ticks = 0;
+  while (rig.app.state() == AppState::kHugging && ticks < 100) {
+    std::vector<float> y = samples[60 + static_cast<std::size_t>(ticks)];
+    y[4] = __builtin_nanf("");
+    rig.send_sample(y.data(), static_cast<std::uint16_t>(60 + ticks));
+    rig.tick();
+    ++ticks;
+  }
+  EXPECT_EQ(rig.app.state(), AppState::kHold);
+  EXPECT_EQ(ticks, 31);
+  EXPECT_GE(rig.ctrl.counters().rejected_non_finite, 30u);
+}
+
 TEST(Board, LostHeartbeatFaultsThenRecovers) {
   Rig rig;
   const auto samples = demo_samples();

@@ -102,6 +102,7 @@ class Controller {
   void drive_held(int j, float q) { gate_.drive_held(j, q); }
 
   const TickCounters& counters() const { return counters_; }
+  const ControllerConfig& config() const { return config_; }
   const Filter& filter() const { return filter_; }
   const Gate& gate() const { return gate_; }
 

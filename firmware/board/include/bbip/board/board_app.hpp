@@ -475,7 +475,7 @@ class BoardApp {
       case AppState::kReady: {
         all_controlwords(controlword::kEnableOperation);  // targets stay where they are
         std::uint16_t seq = 0;
-        if (mocap_.take(obs_, observed_, &seq)) {
+        if (mocap_.take(obs_, observed_, &seq) && usable(obs_)) {
           float q[kMaxDrives];
           actual_positions(q);
           ctrl_->reset(q);
@@ -489,7 +489,8 @@ class BoardApp {
       }
       case AppState::kHugging: {
         std::uint16_t seq = 0;
-        if (mocap_.take(obs_, observed_, &seq)) {
+        const bool got = mocap_.take(obs_, observed_, &seq);
+        if (got && usable(obs_)) {
           follow(obs_, seq);
         } else if (now_ - last_sample_ns_ > cfg_.mocap_timeout_ns) {
           ++counters_.holds;
@@ -499,13 +500,13 @@ class BoardApp {
           enter(AppState::kHold);
           hold();
         } else {
-          follow(nullptr, kNoSequence);
+          follow(got ? obs_ : nullptr, got ? seq : kNoSequence);  // predict-only
         }
         break;
       }
       case AppState::kHold: {
         std::uint16_t seq = 0;
-        if (mocap_.take(obs_, observed_, &seq)) {
+        if (mocap_.take(obs_, observed_, &seq) && usable(obs_)) {
           logf("mocap back after %lld ms: hugging",
                static_cast<long long>((now_ - last_sample_ns_) / 1000000));
           enter(AppState::kHugging);
@@ -558,14 +559,21 @@ class BoardApp {
     }
   }
 
+  // Whether the controller's input check takes this sample. Only such a sample counts as the
+  // person seen: a stream of lost or implausible markers runs into the mocap timeout.
+  bool usable(const float* y) const {
+    return fw::check_observation(y, observed_, ctrl_->config().input) == fw::TickStatus::kUpdated;
+  }
+
+  // One controller tick on a new sample (or none).
   void follow(const float* observation, std::uint16_t seq) {
     if (observation != nullptr) {
-      last_sample_ns_ = now_;
       seq_used_ = seq;
       ++counters_.samples_used;
       flags_ |= tick_flag::kObservationUsed;
     }
-    (void)ctrl_->tick(observation, &out_);
+    const fw::TickStatus st = ctrl_->tick(observation, &out_);
+    if (observation != nullptr && st == fw::TickStatus::kUpdated) last_sample_ns_ = now_;
     command_targets(out_.gate.command.data());
   }
 
