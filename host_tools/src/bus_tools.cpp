@@ -80,8 +80,7 @@ void SimulatedDrive::apply_controlword(std::uint16_t cw, std::vector<CanFrame>* 
   if (state_ == S::kQuickStopActive && (cw & 0x86) != 0x02) state_ = S::kSwitchOnDisabled;
 }
 
-void SimulatedDrive::on_frame(const CanFrame& f, std::int64_t now, std::vector<CanFrame>* out) {
-  const b::Decoded d = b::decode(f, 127);
+void SimulatedDrive::on_frame(const b::Decoded& d, std::int64_t now, std::vector<CanFrame>* out) {
   switch (d.kind) {
     case b::FrameKind::kNmt:
       if (d.sub != 0 && d.sub != node_) break;
@@ -314,9 +313,10 @@ int run_drive_sim(const DriveSimArgs& a) {
     CanFrame f;
     const std::int64_t heard = clock.now_ns();
     for (int n = 0; n < 1024 && port.receive(&f); ++n) {
+      const b::Decoded d = b::decode(f, 127);
       for (std::size_t k = 0; k < drives.size(); ++k) {
         if (silent[k]) continue;  // a dead node neither hears nor answers
-        drives[k].on_frame(f, heard, &out);
+        drives[k].on_frame(d, heard, &out);
         keep(k);
       }
       // Answer each SYNC before reading on (the drives report right after it).

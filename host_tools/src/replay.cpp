@@ -158,21 +158,8 @@ class ControllerReplay final : public ReplayEngine {
       res.mse = se / static_cast<double>(n_se);
       res.command_mse = se_cmd / static_cast<double>(n_se);
     }
-    const fw::GateCounters& g = controller_->gate().counters();
-    res.gate.passed = g.passed - gate_before.passed;
-    res.gate.limited = g.limited - gate_before.limited;
-    res.gate.braking = g.braking - gate_before.braking;
-    res.gate.held = g.held - gate_before.held;
-    res.gate.escaping = g.escaping - gate_before.escaping;
-    res.gate.ungated = g.ungated - gate_before.ungated;
-    res.gate.not_converged = g.not_converged - gate_before.not_converged;
-    const fw::TickCounters& after = controller_->counters();
-    res.counters.ticks = after.ticks - before.ticks;
-    res.counters.updates = after.updates - before.updates;
-    res.counters.predict_only = after.predict_only - before.predict_only;
-    res.counters.rejected_non_finite = after.rejected_non_finite - before.rejected_non_finite;
-    res.counters.rejected_implausible = after.rejected_implausible - before.rejected_implausible;
-    res.counters.state_faults = after.state_faults - before.state_faults;
+    res.gate = controller_->gate().counters().since(gate_before);
+    res.counters = controller_->counters().since(before);
     return res;
   }
 

@@ -70,9 +70,10 @@ struct Rig {
     app.run_once();
     CanFrame f;
     while (drive_port->receive(&f)) {
+      const board::Decoded d = board::decode(f, 127);
       for (int k = 0; k < kDrives; ++k) {
         if (silent[static_cast<std::size_t>(k)]) continue;
-        drives[static_cast<std::size_t>(k)].on_frame(f, clock.now_ns(), &out);
+        drives[static_cast<std::size_t>(k)].on_frame(d, clock.now_ns(), &out);
         send_drive_frames(k);
       }
     }

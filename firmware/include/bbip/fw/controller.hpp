@@ -33,6 +33,16 @@ struct TickCounters {
   std::uint32_t rejected_non_finite = 0;
   std::uint32_t rejected_implausible = 0;
   std::uint32_t state_faults = 0;
+
+  // The counts since `b` (an earlier copy of these counters).
+  TickCounters since(const TickCounters& b) const {
+    return {ticks - b.ticks,
+            updates - b.updates,
+            predict_only - b.predict_only,
+            rejected_non_finite - b.rejected_non_finite,
+            rejected_implausible - b.rejected_implausible,
+            state_faults - b.state_faults};
+  }
 };
 
 // One tick's outputs: the filter's prediction and the command the gate let out of it.

@@ -73,6 +73,17 @@ struct GateOutput {
 struct GateCounters {
   std::uint32_t passed = 0, limited = 0, braking = 0, held = 0, ungated = 0, escaping = 0;
   std::uint32_t not_converged = 0;  // checks that ran out of iterations (counted as collisions)
+
+  // The counts since `b` (an earlier copy of these counters).
+  GateCounters since(const GateCounters& b) const {
+    return {passed - b.passed,
+            limited - b.limited,
+            braking - b.braking,
+            held - b.held,
+            ungated - b.ungated,
+            escaping - b.escaping,
+            not_converged - b.not_converged};
+  }
 };
 
 template <typename Shape>

@@ -21,8 +21,9 @@ class SimulatedDrive {
   SimulatedDrive(std::uint8_t node, std::int32_t initial_counts, std::int32_t max_step_counts);
   // Power-on (and a reboot): the boot-up message, pre-operational, switch on disabled.
   void boot(std::int64_t now, std::vector<hal::CanFrame>* out);
-  // A frame from the bus; the answers go to `out`.
-  void on_frame(const hal::CanFrame& f, std::int64_t now, std::vector<hal::CanFrame>* out);
+  // A frame from the bus, decoded once for every drive (board::decode(f, 127)); the answers go
+  // to `out`.
+  void on_frame(const board::Decoded& d, std::int64_t now, std::vector<hal::CanFrame>* out);
   // The heartbeat when due.
   void poll(std::int64_t now, std::vector<hal::CanFrame>* out);
   // A fault (EMCY `code`, state fault), e.g. an overcurrent.
