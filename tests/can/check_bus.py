@@ -217,9 +217,12 @@ def scenario_hug(frames, ticks, a):
     observed = re.search(r"^\s*observed: (.*)$", inspect.stdout, re.M).group(1).split()
     controlled = re.search(r"^\s*controlled: (.*)$", inspect.stdout, re.M).group(1).split()
     cpr = a.counts_per_rev / 6.283185307179586
-    # Where the drives were when the hug started: the gate starts there.
+    # Where the drives were when the hug started, and so where the gate starts: the targets of
+    # the last tick before it, which in ready are the drives' actual positions.
     before = ticks[s - 1]
-    q0 = [np.float32(a.initial_counts / cpr)] * len(controlled)
+    check(before.get("state") == READY and len(before["rpdo"]) == 14,
+          "the tick before the hug holds every drive where it is (ready)")
+    q0 = [np.float32(before["rpdo"][j + 1][1] / cpr) for j in range(len(controlled))]
     demo = f"{a.work}/observed_by_firmware.csv"
     with open(demo, "w") as f:
         f.write(",".join(["t"] + observed) + "\n")
@@ -413,7 +416,6 @@ def main():
     p.add_argument("--model")
     p.add_argument("--work", default="/tmp")
     p.add_argument("--counts-per-rev", type=float, default=524288.0)
-    p.add_argument("--initial-counts", type=int, default=0)
     p.add_argument("--mocap-timeout-ms", type=float, default=250.0)
     p.add_argument("--heartbeat-timeout-ms", type=float, default=200.0)
     p.add_argument("--node", type=int, default=5)

@@ -24,12 +24,13 @@ if [ -z "$SUMMARY" ]; then
 fi
 case "$SCENARIO" in
   watchdog)
-    # softdog (soft_noboot) logs its expiry instead of rebooting: once, while the firmware was
-    # stopped, and never while it ran.
-    n=$(grep -c "softdog: Triggered" "$OUT/dmesg.log" || true)
+    # softdog (soft_noboot) logs its expiry instead of rebooting: never while the firmware ran
+    # (it kicks every tick), and at least once while it was stopped.
+    before=$(cat "$OUT/watchdog_before") after=$(cat "$OUT/watchdog_after")
     grep -q "watchdog /dev/watchdog[0-9]* armed" "$OUT/firmware.log" || { echo "FAIL: not armed"; exit 1; }
-    echo "  softdog expiries: $n"
-    [ "$n" -ge 1 ] || { echo "FAIL: the stopped firmware did not let the watchdog expire"; exit 1; }
+    echo "  softdog expiries: $before while the firmware ran, $after after it was stopped 2.5 s"
+    [ "$before" -eq 0 ] || { echo "FAIL: the watchdog expired while the firmware ran"; exit 1; }
+    [ "$after" -ge 1 ] || { echo "FAIL: the stopped firmware did not let the watchdog expire"; exit 1; }
     exit 0 ;;
 esac
 exec /usr/bin/python3 "$SRC/tests/can/check_bus.py" $SUMMARY "$SCENARIO" "$OUT/bus.log" \

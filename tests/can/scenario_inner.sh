@@ -42,7 +42,11 @@ case "$SCENARIO" in
   estop) sleep 2.0; cansend vcan0 001#0100; sleep 1.0; cansend vcan0 001#0000 ;;
   bus_off) sleep 2.0; cansend vcan0 20000040#0000000000000000; sleep 0.5
            cansend vcan0 20000100#0000000000000000 ;;
-  watchdog) sleep 1.0; kill -STOP $FIRMWARE; sleep 2.5; kill -CONT $FIRMWARE ;;
+  watchdog)
+    # Expiries before the stop (the firmware kicking: none) and after it (stopped 2.5 s: one).
+    sleep 1.0; dmesg | grep -c "softdog: Triggered" > "$OUT/watchdog_before"
+    kill -STOP $FIRMWARE; sleep 2.5
+    dmesg | grep -c "softdog: Triggered" > "$OUT/watchdog_after"; kill -CONT $FIRMWARE ;;
   back_pressure)
     # For one second of the hug, a transmit queue of one frame that drains slower than the bus's
     # load: vcan itself has no queue (qdisc noqueue), so txqueuelen 1 alone never fills; under a
@@ -58,7 +62,6 @@ case "$SCENARIO" in
   heartbeat|bus_off|estop) sleep 3.0 ;;
   *) sleep 0.5 ;;
 esac
-ps -e -o pid,comm,time,pri > "$OUT/ps.log" 2>&1 || true; cat /proc/stat | head -1 >> "$OUT/ps.log"
 kill -TERM $FIRMWARE; wait $FIRMWARE; echo "firmware exit $?" >> "$OUT/firmware.log"
 kill -TERM $DRIVES; wait $DRIVES
 # The capture drains its queue: wait until the log stops growing.
