@@ -11,6 +11,14 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(BBIP_BUILD_HOST_TOOLS "Build the bbip host command" ON)
+# The replay harness alone (bbip-replay) needs no training library: on by default wherever there
+# is an OS (the aarch64 board's build has it without the host tools).
+if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
+  set(_bbip_replay_default OFF)
+else()
+  set(_bbip_replay_default ON)
+endif()
+option(BBIP_BUILD_REPLAY "Build the replay harness (bbip-replay)" ${_bbip_replay_default})
 option(BBIP_BUILD_TESTS "Build the tests" ON)
 option(BBIP_SANITIZE "This build is instrumented with sanitizers (set by the asan preset)" OFF)
 option(BBIP_DETERMINISTIC "Bit-exact floating point across targets (no FMA contraction, no Eigen SIMD)" ON)
@@ -30,15 +38,21 @@ endif()
 include(cmake/BbipCompileOptions.cmake)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-# libccd (Debian libccd-dev, double precision): the safety gate's capsule checks (GJK).
-find_package(ccd 2.0 REQUIRED CONFIG)
+# libccd (Debian libccd-dev, double precision): the safety gate's capsule checks (GJK). A target
+# without an OS (Cortex-M7) builds it from Debian's source package instead.
+if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
+  enable_language(C)
+  include(cmake/BbipCcdFromSource.cmake)
+else()
+  find_package(ccd 2.0 REQUIRED CONFIG)
+endif()
 
 add_subdirectory(model_blob)
 add_subdirectory(codegen)
 add_subdirectory(hal)
 add_subdirectory(firmware)
 add_subdirectory(firmware/board)
-if(BBIP_BUILD_HOST_TOOLS)
+if(BBIP_BUILD_HOST_TOOLS OR BBIP_BUILD_REPLAY)
   add_subdirectory(host_tools)
 endif()
 # Without the host tools, the tests that need none: the firmware's own (tests/CMakeLists.txt).

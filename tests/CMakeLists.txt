@@ -1,3 +1,9 @@
+# A target without an OS (Cortex-M7): test images under qemu-system-arm instead (cortex_m7.cmake).
+if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
+  include(${CMAKE_CURRENT_SOURCE_DIR}/cortex_m7.cmake)
+  return()
+endif()
+
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -59,6 +65,19 @@ add_test(NAME firmware.no_allocator_symbols_control
           -- ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_no_allocators.sh
           $<TARGET_FILE:bbip_allocating_control>)
 set_tests_properties(firmware.no_allocator_symbols_control PROPERTIES LABELS "runtime;honesty")
+
+# The replay harness on its own (bbip-replay, what the aarch64 board's build has): the golden
+# replay to the last bit, under qemu-aarch64 in that preset.
+if(TARGET bbip-replay)
+  set(_golden ${PROJECT_SOURCE_DIR}/tests/golden/left_high_to_right_high_s01_d01)
+  add_test(NAME golden.replay_harness
+    COMMAND ${BBIP_CLI}/golden_replay.sh $<TARGET_FILE:bbip-replay>
+            ${PROJECT_SOURCE_DIR}/codegen/models/hug_default.blob ${_golden} default
+            ${CMAKE_CURRENT_BINARY_DIR}/golden_replay_harness.csv)
+  list(JOIN CMAKE_CROSSCOMPILING_EMULATOR " " _runner)
+  set_tests_properties(golden.replay_harness PROPERTIES LABELS "runtime;timing"
+    ENVIRONMENT "BBIP_RUNNER=${_runner}")
+endif()
 
 if(NOT BBIP_BUILD_HOST_TOOLS)
   return()
@@ -285,7 +304,7 @@ set_tests_properties(cli.replay_symlinked_demos cli.replay_dataset_dir golden.sw
 # Evaluation (issue 5): the ProMP baseline, the replay harness, and `bbip eval` end to end on small
 # datasets. Both end-to-end runs train models of new dimensions, which the replay takes as they
 # come (the path a user's own dataset takes).
-bbip_add_gtest(eval_test LABELS eval SOURCES host_tools/eval_test.cpp LIBS bbip_replay)
+bbip_add_gtest(eval_test LABELS eval SOURCES host_tools/eval_test.cpp LIBS bbip_eval)
 set(_eval ${CMAKE_CURRENT_BINARY_DIR}/eval)
 # Other class and DoF counts: 3 classes, 4 observed + 2 controlled, a switching folder, no robot,
 # no compiler or cmake on PATH; the output path has a space and a quote in it (the evaluator runs
@@ -315,9 +334,9 @@ set_tests_properties(data.eval_tune_trains_with_what_it_chose PROPERTIES LABELS 
   TIMEOUT 600)
 # Time, not frames: any frame rate, jitter and gaps replay at the model's tick rate; the same hugs
 # at 30, 40, 60 and 120 Hz give the same errors.
-bbip_add_gtest(rate_test LABELS data SOURCES host_tools/rate_test.cpp LIBS bbip_replay)
+bbip_add_gtest(rate_test LABELS data SOURCES host_tools/rate_test.cpp LIBS bbip_eval)
 bbip_add_gtest(outliers_test LABELS data SOURCES host_tools/outliers_test.cpp)
-bbip_add_gtest(tune_test LABELS data SOURCES host_tools/tune_test.cpp LIBS bbip_replay)
+bbip_add_gtest(tune_test LABELS data SOURCES host_tools/tune_test.cpp LIBS bbip_eval)
 add_test(NAME data.same_hugs_at_any_rate
   COMMAND ${BBIP_CLI}/rates.sh $<TARGET_FILE:bbip> ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_rates.py
           ${_eval}/rates)
