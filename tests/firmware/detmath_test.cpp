@@ -67,6 +67,30 @@ TEST(Detmath, SpecialValues) {
   EXPECT_EQ(bbip::detmath::exp(0.0f), 1.0f);
 }
 
+// exp applies 2^k as two exact powers of two: the same bits as ldexp for every k exp can reach
+// (subnormal results included: one rounding, IEEE 754), on mantissas across exp's e^r range.
+template <typename T>
+void expect_scaling_is_ldexp(int k_lo, int k_hi) {
+  int checked = 0;
+  for (int k = k_lo; k <= k_hi; ++k) {
+    for (int i = 0; i <= 4000; ++i) {
+      const T er = static_cast<T>(0.70) + static_cast<T>(i) * static_cast<T>(0.72 / 4000.0);
+      const int k1 = k / 2;
+      const T got =
+          (er * bbip::detmath::detail::pow2<T>(k1)) * bbip::detmath::detail::pow2<T>(k - k1);
+      const T want = std::ldexp(er, k);
+      ASSERT_EQ(std::memcmp(&got, &want, sizeof got), 0) << "k " << k << " e_r " << er;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 0);
+}
+
+TEST(Detmath, ExpScalesByTwoToTheKAsLdexpDoes) {
+  expect_scaling_is_ldexp<float>(-150, 128);
+  expect_scaling_is_ldexp<double>(-1075, 1024);
+}
+
 // Error in units in the last place against x87 long double libm (64-bit mantissa: an
 // independent, more precise oracle on x86-64), over a dense grid of the working domain.
 std::int64_t ulp_distance(double a, long double want) {

@@ -4,7 +4,7 @@
 // the firmware evaluates goes through these: argument reduction with split constants (Cody-Waite)
 // and a fixed Horner evaluation of the Taylor polynomial, in a fixed operation order. With
 // -ffp-contract=off (see cmake/BbipCompileOptions.cmake) they give the same bits on x86-64,
-// aarch64 and Cortex-M. Only std::floor and std::ldexp are used from <cmath>; IEEE 754 defines
+// aarch64 and Cortex-M. Only std::floor and std::frexp are used from <cmath>; IEEE 754 defines
 // both results exactly.
 //
 // Accuracy (measured in tests/firmware/detmath_test.cpp against long double libm): double exp,
@@ -14,7 +14,9 @@
 // exp(+inf) = +inf).
 #pragma once
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace bbip::detmath {
@@ -115,6 +117,26 @@ bool finite(T x) {
   return x == x && x - x == T(0);
 }
 
+// floor of |v| < 2^23 (float) or 2^31 (double) as an int, with the same work for every v: the
+// truncation, one down when it was above v.
+template <typename T>
+int floor_small(T v) {
+  const int t = static_cast<int>(v);
+  return t - (static_cast<T>(t) > v ? 1 : 0);
+}
+
+// 2^n as a T from its bits, for n in the normal range (-126..127 float, -1022..1023 double).
+template <typename T>
+T pow2(int n);
+template <>
+inline float pow2<float>(int n) {
+  return std::bit_cast<float>(static_cast<std::uint32_t>(n + 127) << 23);
+}
+template <>
+inline double pow2<double>(int n) {
+  return std::bit_cast<double>(static_cast<std::uint64_t>(n + 1023) << 52);
+}
+
 // x = k * pi/2 + r with |r| <= ~pi/4; returns k mod 4 in quadrant.
 template <typename T>
 T reduce_half_pi(T x, int& quadrant) {
@@ -163,18 +185,27 @@ T cos(T x) {
   return detail::sin_by_quadrant(r, q + 1);
 }
 
+// exp does the same work for every finite argument (constant work per tick, docs/performance.md):
+// the argument is clamped into the representable range, the whole evaluation runs, and only then
+// is an argument beyond the range given 0 or +inf. 2^k is applied as two exact powers of two
+// (k/2 and the rest), so the result is e_r 2^k rounded once, as ldexp gives it (IEEE 754), and
+// subnormal results round the same on every target.
 template <typename T>
 T exp(T x) {
   using C = detail::Constants<T>;
   if (!(x == x)) return x;
-  if (x > C::kExpOverflow) return std::numeric_limits<T>::infinity();
-  if (x < C::kExpUnderflow) return T(0);
-  const T k = std::floor(x * C::kInvLn2 + T(0.5));
-  const T r = (x - k * C::kLn2Hi) - k * C::kLn2Lo;
+  const T xc =
+      x < C::kExpUnderflow ? C::kExpUnderflow : (x > C::kExpOverflow ? C::kExpOverflow : x);
+  const int k = detail::floor_small(xc * C::kInvLn2 + T(0.5));
+  const T kf = static_cast<T>(k);
+  const T r = (xc - kf * C::kLn2Hi) - kf * C::kLn2Lo;
   static constexpr detail::Coefficients<T, C::kExpTerms> kC =
       detail::taylor_coefficients<T, C::kExpTerms>(1, 1, false);
   const T er = T(1) + r * detail::horner(kC, r);
-  return std::ldexp(er, static_cast<int>(k));
+  const int k1 = k / 2;
+  const T e = (er * detail::pow2<T>(k1)) * detail::pow2<T>(k - k1);
+  return x < C::kExpUnderflow ? T(0)
+                              : (x > C::kExpOverflow ? std::numeric_limits<T>::infinity() : e);
 }
 
 // Natural logarithm: x = m 2^e with m in [sqrt(1/2), sqrt(2)), log m = 2 atanh((m-1)/(m+1))

@@ -52,13 +52,11 @@ class PriorPredictive {
       sum[o] = Scalar(0);
     for (int j = 0; j < n; ++j) {
       const Scalar* phi = member_basis(off + j);
-      if (ahead.ahead()) {
-        Scalar phi_ahead[kB];
-        ahead_basis(sh, basis, ahead, ens.member(off + j), phi, phi_ahead);
-        demo_observation(sh, prior, j, phi_ahead, D_[j], sum);
-      } else {
-        demo_observation(sh, prior, j, phi, D_[j], sum);
-      }
+      // The look-ahead's basis values are computed on every tick, also while its window fills
+      // (after the start or a gap) and they go unused: the same work on every update tick.
+      Scalar phi_ahead[kB];
+      ahead_basis(sh, basis, ahead, ens.member(off + j), phi, phi_ahead);
+      demo_observation(sh, prior, j, ahead.ahead() ? phi_ahead : phi, D_[j], sum);
     }
     const Scalar(*none)[kDo] = nullptr;                            // nothing added
     centred_covariance(D_, n, sh.observed(), sum, none, cov_[c]);  // sum becomes the mean
