@@ -20,3 +20,6 @@ target_include_directories(ccd SYSTEM PUBLIC ${_ccd_src} ${CMAKE_BINARY_DIR}/ccd
 target_compile_definitions(ccd PUBLIC CCD_STATIC_DEFINE)
 target_compile_options(ccd PRIVATE -O2 -ffp-contract=off -fno-fast-math -w)
 set_target_properties(ccd PROPERTIES LINKER_LANGUAGE C)
+if(BBIP_STACK_REPORT)
+  target_compile_options(ccd PRIVATE -fstack-usage -fcallgraph-info=su)
+endif()

@@ -24,3 +24,9 @@ endif()
 
 add_library(bbip_firmware_flags INTERFACE)
 target_compile_options(bbip_firmware_flags INTERFACE -fno-exceptions -fno-rtti)
+# Stack use per function and the call graph (GCC: <object>.su and <object>.ci beside each object
+# file), read by scripts/size_report.py for the deepest tick path. On in the cross presets.
+option(BBIP_STACK_REPORT "Write GCC's stack use and call graph for the firmware code" OFF)
+if(BBIP_STACK_REPORT)
+  target_compile_options(bbip_firmware_flags INTERFACE -fstack-usage -fcallgraph-info=su)
+endif()

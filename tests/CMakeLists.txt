@@ -66,6 +66,16 @@ add_test(NAME firmware.no_allocator_symbols_control
           $<TARGET_FILE:bbip_allocating_control>)
 set_tests_properties(firmware.no_allocator_symbols_control PROPERTIES LABELS "runtime;honesty")
 
+# Size and stack of the board program (the aarch64 preset writes GCC's call graph): the tick's
+# deepest call path within its stated bound, 4 KiB (scripts/size_report.py).
+if(BBIP_STACK_REPORT AND TARGET bbip-firmware)
+  string(REGEX REPLACE "nm$" "" _binutils "${CMAKE_NM}")
+  add_test(NAME firmware.size_and_stack
+    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/size_report.py --build ${CMAKE_BINARY_DIR}
+            --image $<TARGET_FILE:bbip-firmware> --tools ${_binutils} --stack-bound 4096)
+  set_tests_properties(firmware.size_and_stack PROPERTIES LABELS timing)
+endif()
+
 # The replay harness on its own (bbip-replay, what the aarch64 board's build has): the golden
 # replay to the last bit, under qemu-aarch64 in that preset.
 if(TARGET bbip-replay)
@@ -111,6 +121,9 @@ target_link_libraries(kinematics_test PRIVATE ${orocos_kdl_LIBRARIES})
 # simulator's drives; the real kernel's SocketCAN in tests/can/ below.
 bbip_add_gtest(board_test LABELS can SOURCES firmware/board_test.cpp
   LIBS bbip_board bbip_bus_tools bbip_replay bbip_firmware_default bbip_hal_host)
+# Issue 23: its schedule on the simulated clock (overruns, missed deadlines, the 120 Hz grid).
+bbip_add_gtest(timing_test LABELS timing SOURCES firmware/timing_test.cpp
+  LIBS bbip_board bbip_bus_tools bbip_firmware_default bbip_hal_host)
 bbip_add_gtest(dataset_test LABELS dataset SOURCES host_tools/dataset_test.cpp)
 
 # Issue 22 on a real kernel: each bus scenario boots user-mode Linux with SocketCAN and vcan
@@ -211,21 +224,46 @@ target_link_libraries(bbip_bench_paper_blob PUBLIC bbip_host bbip_model_hug_defa
 # The flash image's tick once per demo frame, for callgrind's instruction count (doc_numbers.py).
 add_executable(tick_count bench/tick_count.cpp)
 target_link_libraries(tick_count PRIVATE bbip_host bbip_model_hug_default bbip_warnings)
+# Single ticks' instructions across demos and what a tick meets (tests/tools/tick_cost.py).
+add_executable(tick_cost bench/tick_cost.cpp)
+target_link_libraries(tick_cost PRIVATE bbip_host_data bbip_firmware_default bbip_warnings)
 add_executable(tick_benchmark bench/tick_benchmark.cpp)
 target_link_libraries(tick_benchmark PRIVATE bbip_bench_paper_blob bbip_warnings benchmark::benchmark)
 target_compile_definitions(tick_benchmark PRIVATE BBIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# The same code built for speed only, for comparison: not bit-exact across targets.
+# Issue 23: constant work per tick. Single ticks' instructions under callgrind (the golden demo
+# and a held-out person's middle hug, each clean, with a dropout, a NaN, an implausible jump and
+# the head close), each path's spread without the safety gate within 1 %, and the medians and
+# the gate's most within 10 % of the committed baseline (docs/performance.md).
+if(NOT BBIP_SANITIZE)
+  add_test(NAME timing.tick_instructions
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/tick_cost.py
+            --tick-cost $<TARGET_FILE:tick_cost> --work ${CMAKE_CURRENT_BINARY_DIR}/tick_cost
+            --synth $<TARGET_FILE:bbip> --synth-only middle
+            --baseline ${PROJECT_SOURCE_DIR}/tests/golden/tick_instructions.txt
+            ${PROJECT_SOURCE_DIR}/tests/golden/left_high_to_right_high_s01_d01.csv)
+  set_tests_properties(timing.tick_instructions PROPERTIES LABELS timing TIMEOUT 900
+    FIXTURES_SETUP tick_cost)
+  add_test(NAME timing.tick_instructions_control
+    COMMAND ${BBIP_CLI}/tick_cost_control.sh ${BBIP_EXPECT_RUN}
+            ${CMAKE_CURRENT_SOURCE_DIR}/tools/tick_cost.py ${CMAKE_CURRENT_BINARY_DIR}/tick_cost
+            ${PROJECT_SOURCE_DIR}/tests/golden/tick_instructions.txt)
+  set_tests_properties(timing.tick_instructions_control PROPERTIES LABELS "timing;honesty"
+    FIXTURES_REQUIRED tick_cost)
+endif()
+# The same code vectorised for this machine (-march=native, Eigen's SIMD), for comparison. The
+# floating-point policy's -ffp-contract=off -fno-fast-math come after these options and win.
 add_executable(tick_benchmark_fast bench/tick_benchmark.cpp)
 target_link_libraries(tick_benchmark_fast PRIVATE bbip_bench_paper_blob bbip_warnings benchmark::benchmark)
 target_compile_definitions(tick_benchmark_fast PRIVATE BBIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(tick_benchmark_fast PRIVATE -march=native -ffast-math -ffp-contract=fast -UEIGEN_DONT_VECTORIZE)
 # A smoke run so the benchmark binary keeps working (one short repetition, no timing asserted).
-add_test(NAME bench.tick_smoke COMMAND tick_benchmark --benchmark_min_time=0.01)
+add_test(NAME bench.tick_smoke COMMAND tick_benchmark --benchmark_filter=-Latency --benchmark_min_time=0.01)
 set_tests_properties(bench.tick_smoke PROPERTIES LABELS runtime)
 # Its positive control: on a blob that does not verify, the benchmark binary exits 1.
 add_test(NAME bench.tick_corrupt_blob
   COMMAND ${BBIP_EXPECT_RUN} --rc 1 --match "blob does not verify"
-          -- env BBIP_BENCH_CORRUPT_BLOB=1 $<TARGET_FILE:tick_benchmark> --benchmark_min_time=0.01)
+          -- env BBIP_BENCH_CORRUPT_BLOB=1 $<TARGET_FILE:tick_benchmark> --benchmark_filter=-Latency
+          --benchmark_min_time=0.01)
 set_tests_properties(bench.tick_corrupt_blob PROPERTIES LABELS "runtime;honesty")
 
 # The tiny 2-class model: dataset -> bbip train -> bbip-codegen -> its own firmware instantiation.

@@ -62,3 +62,48 @@ add_test(NAME cortex_m7.image_check_finds_malloc
           -- ${BBIP_CHECK_IMAGE} ${CMAKE_NM} $<TARGET_FILE:control_malloc_image>)
 set_tests_properties(cortex_m7.failing_image_fails cortex_m7.fault_ends_image
   cortex_m7.image_check_finds_malloc PROPERTIES LABELS "runtime;timing;honesty" TIMEOUT 60)
+
+# Instructions per tick on the Cortex-M7: QEMU counts instructions (-icount shift=0) and SysTick
+# times each tick of the golden demo (docs/performance.md).
+bbip_add_mps2_image(tick_instructions_image SOURCES firmware/tick_instructions_image.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/golden_demo/golden_demo.hpp LIBS bbip_firmware_default)
+target_include_directories(tick_instructions_image PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/golden_demo
+  ${CMAKE_CURRENT_SOURCE_DIR}/firmware)
+file(STRINGS ${PROJECT_SOURCE_DIR}/tests/golden/tick_instructions.txt _m7_base
+     REGEX "^cortex-m7-update-max [0-9]+$")
+string(REGEX REPLACE "^cortex-m7-update-max " "" _m7_base "${_m7_base}")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/golden/tick_instructions.txt)
+target_compile_definitions(tick_instructions_image PRIVATE BBIP_M7_TICK_BASELINE=${_m7_base}ull)
+add_test(NAME timing.cortex_m7_tick_instructions
+  COMMAND qemu-system-arm -M mps2-an500 -nographic -monitor none -serial none
+          -semihosting-config enable=on,target=native -icount shift=0
+          -kernel $<TARGET_FILE:tick_instructions_image>)
+set_tests_properties(timing.cortex_m7_tick_instructions PROPERTIES LABELS timing TIMEOUT 600)
+# Its control: three ticks against a baseline of 1000 instructions fail, by name.
+bbip_add_mps2_image(tick_instructions_control_image SOURCES firmware/tick_instructions_image.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/golden_demo/golden_demo.hpp LIBS bbip_firmware_default)
+target_include_directories(tick_instructions_control_image PRIVATE
+  ${CMAKE_CURRENT_BINARY_DIR}/golden_demo ${CMAKE_CURRENT_SOURCE_DIR}/firmware)
+target_compile_definitions(tick_instructions_control_image PRIVATE BBIP_M7_TICK_BASELINE=1000ull
+  BBIP_M7_TICKS=3)
+add_test(NAME timing.cortex_m7_tick_instructions_control
+  COMMAND ${BBIP_EXPECT_RUN} --rc 1 --match "FAIL, the most is more than 10 % above it"
+          -- qemu-system-arm -M mps2-an500 -nographic -monitor none -serial none
+          -semihosting-config enable=on,target=native -icount shift=0
+          -kernel $<TARGET_FILE:tick_instructions_control_image>)
+set_tests_properties(timing.cortex_m7_tick_instructions_control PROPERTIES
+  LABELS "timing;honesty" TIMEOUT 120)
+
+# Size and stack: the golden image's sections, the blob in flash, the state in RAM, and the
+# tick's deepest call path on the stack within its stated bound, 4 KiB (scripts/size_report.py).
+string(REGEX REPLACE "nm$" "" _binutils "${CMAKE_NM}")
+add_test(NAME firmware.size_and_stack
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/size_report.py --build ${CMAKE_BINARY_DIR}
+          --image $<TARGET_FILE:golden_image> --tools ${_binutils} --stack-bound 4096)
+set_tests_properties(firmware.size_and_stack PROPERTIES LABELS timing)
+# Its control: a bound below the measured path fails, by name.
+add_test(NAME firmware.size_and_stack_control
+  COMMAND ${BBIP_EXPECT_RUN} --rc 1 --match "^FAIL: the tick's stack .* is above the bound 1,000 B"
+          -- /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/size_report.py --build ${CMAKE_BINARY_DIR}
+          --image $<TARGET_FILE:golden_image> --tools ${_binutils} --stack-bound 1000)
+set_tests_properties(firmware.size_and_stack_control PROPERTIES LABELS "timing;honesty")

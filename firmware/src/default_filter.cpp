@@ -20,6 +20,10 @@ DefaultController& default_controller() {
   return g_controller;
 }
 
+TickStatus default_controller_tick(const float* observation, DefaultController::Output* out) {
+  return g_controller.tick(observation, out);
+}
+
 blob::Status default_filter_init(const ControllerConfig& config) {
   return g_controller.init(model::hug_default::kBlob, model::hug_default::kBlobSize, config);
 }

@@ -1,8 +1,11 @@
 // One filter tick at the default model's scale and at the paper's (3 classes, 439 members,
 // 9 + 14 DoFs, 9 basis functions: state 209). Run:
-//   build/release/bin/tick_benchmark --benchmark_repetitions=5 --benchmark_report_aggregates_only
-// tick_benchmark_fast is the same code built for speed only (-march=native -ffast-math, Eigen
-// SIMD): not bit-exact, for comparison.
+//   build/release/bin/tick_benchmark --benchmark_filter=-Latency --benchmark_repetitions=5
+//     --benchmark_report_aggregates_only
+// and the latency over 100,000 ticks (median, p99, max): --benchmark_filter=Latency.
+// tick_benchmark_fast is the same code vectorised for this machine (-march=native, Eigen's SIMD
+// paths): the project's floating-point policy still applies to it (no contraction, no
+// -ffast-math: its flags come last on the command line), for comparison.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -65,8 +68,8 @@ void BM_Tick(benchmark::State& state, const std::uint8_t* blob_bytes, std::size_
   float y[Dims::kObserved] = {0.7f, 0.0f, 0.85f, 0.55f, -0.2f, 0.3f, 0.55f, 0.2f, 0.3f};
   typename Filter::Output out;
   int t = 0;
-  std::vector<double> us;  // every tick's own duration, for the median and p99
-  us.reserve(1 << 16);
+  std::vector<double> us;  // every tick's own duration, for the median, p99 and max
+  us.reserve(static_cast<std::size_t>(std::max<benchmark::IterationCount>(state.max_iterations, 1 << 16)));
   for (auto _ : state) {
     y[5] = 0.1f + 0.4f * static_cast<float>(t % 480) / 480.0f;
     const auto t0 = std::chrono::steady_clock::now();
@@ -81,6 +84,8 @@ void BM_Tick(benchmark::State& state, const std::uint8_t* blob_bytes, std::size_
   if (!us.empty()) {
     state.counters["p50_us"] = us[us.size() / 2];
     state.counters["p99_us"] = us[std::min(us.size() - 1, us.size() * 99 / 100)];
+    state.counters["max_us"] = us.back();
+    state.counters["ticks"] = static_cast<double>(us.size());
   }
   state.counters["members"] = Dims::kMembers;
   state.counters["sizeof_filter_bytes"] = static_cast<double>(sizeof(Filter));
@@ -94,6 +99,16 @@ void BM_TickPaperScale(benchmark::State& s) {
 }
 BENCHMARK(BM_TickDefaultModel)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_TickPaperScale)->Unit(benchmark::kMicrosecond);
+// The latency over 100,000 ticks, each timed alone (docs/performance.md; minutes, so the smoke
+// test leaves them out: --benchmark_filter=-Latency).
+void BM_TickLatencyDefaultModel(benchmark::State& s) {
+  BM_TickDefaultModel(s);
+}
+void BM_TickLatencyPaperScale(benchmark::State& s) {
+  BM_TickPaperScale(s);
+}
+BENCHMARK(BM_TickLatencyDefaultModel)->Iterations(100000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_TickLatencyPaperScale)->Iterations(100000)->Unit(benchmark::kMicrosecond);
 
 // The safety gate's step alone (limits, two FK, the default model's 224 capsule pairs), fed the
 // golden switching demo's own robot trajectory and head as prediction and observation: the case

@@ -1,131 +1,19 @@
-// The board application's state machine on an in-process bus (hal/memory_bus.hpp) with the
-// simulated clock, the default model's controller and the drive simulator's CiA 402 drives
-// (host_tools/src/bus_tools.cpp). The SocketCAN backend and the programs are tested on a real
+// The board application's state machine on an in-process bus with the simulated clock, the
+// default model's controller and the drive simulator's CiA 402 drives (board_rig.hpp). Its
+// schedule is in timing_test.cpp; the SocketCAN backend and the programs are tested on a real
 // kernel (tests/can/).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
 
-#include "bbip/board/board_app.hpp"
-#include "bbip/fw/default_filter.hpp"
-#include "bbip/hal/memory_bus.hpp"
-#include "bbip/host/bus_tools.hpp"
-#include "bbip/host/dataset.hpp"
 #include "bbip/host/replay.hpp"
-#include "bbip/model/hug_default/model_dims.hpp"
+#include "board_rig.hpp"
 
 namespace {
 
 using namespace bbip;
-using board::AppState;
-using hal::CanFrame;
-
-constexpr int kDrives = 14;
-const char* kDemo = BBIP_SOURCE_DIR "/tests/golden/left_high_to_right_high_s01_d01.csv";
-
-class Log final : public hal::LogSink {
- public:
-  void line(const char* text) override { lines.emplace_back(text); }
-  std::vector<std::string> lines;
-};
-
-// The firmware, 14 drives and a mocap bridge on one bus.
-struct Rig {
-  hal::SimulatedClock clock{1000000000};
-  hal::MemoryBus bus{&clock};
-  hal::MemoryPort* firmware_port = bus.open();
-  hal::MemoryPort* drive_port = bus.open();
-  hal::MemoryPort* mocap_port = bus.open();
-  std::vector<host::SimulatedDrive> drives;
-  std::vector<bool> silent = std::vector<bool>(kDrives, false);
-  Log log;
-  board::BoardConfig config;
-  fw::DefaultController& ctrl = fw::default_controller();
-  board::BoardApp<fw::DefaultShape> app{&ctrl, firmware_port, &clock, nullptr, &log, config};
-  std::vector<CanFrame> out;
-
-  Rig() {
-    EXPECT_EQ(ctrl.init(model::hug_default::kBlob, model::hug_default::kBlobSize, {}),
-              blob::Status::kOk);
-    for (int n = 1; n <= kDrives; ++n)
-      drives.emplace_back(static_cast<std::uint8_t>(n), 0, 0);
-    for (auto& d : drives)
-      d.boot(clock.now_ns(), &out);
-    send_drive_frames();
-    EXPECT_TRUE(app.start());
-  }
-
-  void send_drive_frames(int from = -1) {
-    if (from < 0 || !silent[static_cast<std::size_t>(from)]) {
-      for (const auto& f : out)
-        (void)drive_port->send(f);
-    }
-    out.clear();
-  }
-
-  // One firmware tick, then the drives answer what it sent.
-  void tick() {
-    firmware_port->drain_tx();
-    app.run_once();
-    CanFrame f;
-    while (drive_port->receive(&f)) {
-      const board::Decoded d = board::decode(f, 127);
-      for (int k = 0; k < kDrives; ++k) {
-        if (silent[static_cast<std::size_t>(k)]) continue;
-        drives[static_cast<std::size_t>(k)].on_frame(d, clock.now_ns(), &out);
-        send_drive_frames(k);
-      }
-    }
-    for (int k = 0; k < kDrives; ++k) {
-      if (silent[static_cast<std::size_t>(k)]) continue;
-      drives[static_cast<std::size_t>(k)].poll(clock.now_ns(), &out);
-      send_drive_frames(k);
-    }
-    while (mocap_port->receive(&f)) {
-    }
-  }
-
-  void send_sample(const float* y, std::uint16_t seq) {
-    for (int p = 0; p < board::mocap_parts(9); ++p)
-      (void)mocap_port->send(board::mocap_part(seq, p, y, 9));
-  }
-
-  bool run_until(AppState s, int max_ticks) {
-    for (int i = 0; i < max_ticks && app.state() != s; ++i)
-      tick();
-    return app.state() == s;
-  }
-
-  // The RPDOs the firmware sent in its last tick that had any (node -> controlword, target).
-  std::vector<std::pair<std::uint16_t, std::int32_t>> last_rpdos() const {
-    std::vector<std::pair<std::uint16_t, std::int32_t>> r(kDrives, {0xFFFF, 0});
-    bool seen = false;
-    const auto& frames = bus.log();
-    for (auto it = frames.rbegin(); it != frames.rend(); ++it) {
-      const board::Decoded d = board::decode(*it, kDrives);
-      if (d.kind == board::FrameKind::kSync && seen) break;
-      if (d.kind == board::FrameKind::kRpdo && r[d.node - 1u].first == 0xFFFF) {
-        r[d.node - 1u] = {d.word, d.position};
-        seen = true;
-      }
-    }
-    return r;
-  }
-};
-
-// The golden demo's observed DoFs, one float row per frame.
-std::vector<std::vector<float>> demo_samples() {
-  const host::CsvTable t = host::read_csv(kDemo);
-  std::vector<std::vector<float>> rows;
-  for (Eigen::Index r = 0; r < t.values.rows(); ++r) {
-    std::vector<float> y;
-    for (int c = 1; c <= 9; ++c)
-      y.push_back(static_cast<float>(t.values(r, c)));
-    rows.push_back(y);
-  }
-  return rows;
-}
+using namespace bbip::test;
 
 TEST(Board, StartsEveryDriveToOperationEnabled) {
   Rig rig;
@@ -361,50 +249,6 @@ TEST(Board, RefusedTargetsNeverMakeADriveJump) {
     const double limit = vmax * rig.config.counts_per_rad / 120.0 + 1.0;  // one count of rounding
     EXPECT_LE(rig.drives[static_cast<std::size_t>(j)].largest_step(), limit) << "drive " << j + 1;
   }
-}
-
-// A slow tick, injected through the watchdog's kick (inside the tick): counted as an overrun,
-// reported in the next status frame, the deadlines it missed skipped, the schedule kept.
-class SlowTick final : public hal::Watchdog {
- public:
-  explicit SlowTick(hal::SimulatedClock* c) : clock(c) {}
-  void kick() override {
-    clock->advance(delay);
-    delay = 0;
-  }
-  void disarm() override {}
-  hal::SimulatedClock* clock;
-  std::int64_t delay = 0;
-};
-
-TEST(Board, OverrunIsCountedAndTheScheduleKept) {
-  Rig rig;
-  SlowTick slow(&rig.clock);
-  board::BoardApp<fw::DefaultShape> app(&rig.ctrl, rig.firmware_port, &rig.clock, &slow, nullptr,
-                                        rig.config);
-  ASSERT_TRUE(app.start());
-  const std::int64_t period = app.period_ns();
-  const std::int64_t grid = app.next_deadline_ns();
-  for (int k = 0; k < 5; ++k)
-    app.run_once();
-  EXPECT_EQ(app.counters().overruns, 0u);
-  slow.delay = 3 * period + period / 2;  // this tick takes three and a half periods
-  app.run_once();
-  EXPECT_EQ(app.counters().overruns, 1u);
-  EXPECT_EQ(app.counters().missed_deadlines, 2u) << "two deadlines skipped, the third ran late";
-  const std::size_t before = rig.bus.log().size();
-  app.run_once();  // the late one: its status says so
-  bool reported = false;
-  for (std::size_t i = before; i < rig.bus.log().size(); ++i) {
-    const CanFrame& f = rig.bus.log()[i];
-    if (f.id == board::id::kTick) reported = (f.data[6] & board::tick_flag::kOverrun) != 0;
-  }
-  EXPECT_TRUE(reported);
-  for (int k = 0; k < 10; ++k)
-    app.run_once();
-  EXPECT_EQ((app.next_deadline_ns() - grid) % period, 0) << "deadlines stay on the grid";
-  EXPECT_EQ(app.counters().overruns, 1u) << "the ticks after it are on time";
-  EXPECT_EQ(app.counters().ticks, 17u);
 }
 
 TEST(Board, StopBringsTheArmsToRestAndShutsTheDrivesDown) {

@@ -64,7 +64,7 @@ inline GoldenResult golden_replay(const DemoTable& demo) {
     const float* row = demo.values + static_cast<std::ptrdiff_t>(k) * demo.columns;
     for (int i = 0; i < fw::DefaultShape::kMaxObserved; ++i)
       y[i] = row[col[i]];
-    (void)c.tick(y, &out);
+    (void)fw::default_controller_tick(y, &out);
     std::uint64_t& h = r.hash;
     h = fnv(h, out.prediction.controlled.data(), sizeof(float) * out.prediction.controlled.size());
     h = fnv(h, out.prediction.class_probability.data(),

@@ -16,6 +16,11 @@ using DefaultController = Controller<DefaultShape, float>;
 // one).
 DefaultController& default_controller();
 
+// The default controller's tick, compiled once with the firmware's flags in the firmware library
+// (firmware/src/default_filter.cpp), out of line: what the golden hash, the instruction counts
+// and the timing run on every target, rather than each caller's own inlined copy.
+TickStatus default_controller_tick(const float* observation, DefaultController::Output* out);
+
 blob::Status default_filter_init(const ControllerConfig& config);
 // observation: 9 floats or null; controlled: 14 floats out, the safety gate's command;
 // class_probability: 3 out.

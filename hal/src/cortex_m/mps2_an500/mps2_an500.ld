@@ -10,8 +10,10 @@ MEMORY
   RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 4M
 }
 
-/* The main stack: the tick path's measured depth with a wide margin (docs/performance.md). */
-__stack_size = 64K;
+/* The main stack: 16 KiB, six times the deepest path measured from reset (2.6 KiB with the
+ * golden image's start-up and init; the tick itself 1.8 KiB: scripts/size_report.py,
+ * docs/performance.md). */
+__stack_size = 16K;
 
 SECTIONS
 {
