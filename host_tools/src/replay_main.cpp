@@ -9,16 +9,19 @@
 #include "bbip/host/replay_command.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{
-      "bbip-replay: run the firmware's controller over recorded demos (at the model's tick "
-      "rate); the same as `bbip replay`"};
-  bbip::host::ReplayArgs a;
-  bbip::host::add_replay_options(app, a);
-  CLI11_PARSE(app, argc, argv);
   try {
+    CLI::App app{
+        "bbip-replay: run the firmware's controller over recorded demos (at the model's tick "
+        "rate); the same as `bbip replay`"};
+    bbip::host::ReplayArgs a;
+    bbip::host::add_replay_options(app, a);
+    CLI11_PARSE(app, argc, argv);
     return bbip::host::run_replay(a);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bbip-replay: error: %s\n", e.what());
+    return 1;
+  } catch (...) {
+    std::fprintf(stderr, "bbip-replay: error\n");
     return 1;
   }
 }

@@ -47,6 +47,7 @@ int main(int argc, char** argv) {
     ++rows;
   }
   std::vector<const char*> names;
+  names.reserve(header.size());
   for (const std::string& h : header)
     names.push_back(h.c_str());
   const bbip::test::DemoTable demo{names.data(), static_cast<int>(names.size()), rows,
