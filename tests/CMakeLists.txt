@@ -221,12 +221,6 @@ bbip_add_gtest(filter_test LABELS runtime SOURCES firmware/filter_test.cpp LIBS 
 find_package(benchmark REQUIRED)
 add_library(bbip_bench_paper_blob STATIC bench/paper_blob.cpp)
 target_link_libraries(bbip_bench_paper_blob PUBLIC bbip_host bbip_model_hug_default PRIVATE bbip_warnings)
-# The flash image's tick once per demo frame, for callgrind's instruction count (doc_numbers.py).
-add_executable(tick_count bench/tick_count.cpp)
-target_link_libraries(tick_count PRIVATE bbip_host bbip_model_hug_default bbip_warnings)
-# Single ticks' instructions across demos and what a tick meets (tests/tools/tick_cost.py).
-add_executable(tick_cost bench/tick_cost.cpp)
-target_link_libraries(tick_cost PRIVATE bbip_host_data bbip_firmware_default bbip_warnings)
 add_executable(tick_benchmark bench/tick_benchmark.cpp)
 target_link_libraries(tick_benchmark PRIVATE bbip_bench_paper_blob bbip_warnings benchmark::benchmark)
 target_compile_definitions(tick_benchmark PRIVATE BBIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -234,7 +228,15 @@ target_compile_definitions(tick_benchmark PRIVATE BBIP_SOURCE_DIR="${PROJECT_SOU
 # and a held-out person's middle hug, each clean, with a dropout, a NaN, an implausible jump and
 # the head close), each path's spread without the safety gate within 1 %, and the medians and
 # the gate's most within 10 % of the committed baseline (docs/performance.md).
+# The instruction counters and the vectorised benchmark are for the plain presets only: the
+# sanitizers change the counts, and nothing runs them there.
 if(NOT BBIP_SANITIZE)
+  # The flash image's tick once per demo frame, for callgrind's instruction count (doc_numbers.py).
+  add_executable(tick_count bench/tick_count.cpp)
+  target_link_libraries(tick_count PRIVATE bbip_host bbip_model_hug_default bbip_warnings)
+  # Single ticks' instructions across demos and what a tick meets (tests/tools/tick_cost.py).
+  add_executable(tick_cost bench/tick_cost.cpp)
+  target_link_libraries(tick_cost PRIVATE bbip_host_data bbip_firmware_default bbip_warnings)
   add_test(NAME timing.tick_instructions
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/tick_cost.py
             --tick-cost $<TARGET_FILE:tick_cost> --work ${CMAKE_CURRENT_BINARY_DIR}/tick_cost
@@ -249,13 +251,13 @@ if(NOT BBIP_SANITIZE)
             ${PROJECT_SOURCE_DIR}/tests/golden/tick_instructions.txt)
   set_tests_properties(timing.tick_instructions_control PROPERTIES LABELS "timing;honesty"
     FIXTURES_REQUIRED tick_cost)
+  # The same code vectorised for this machine (-march=native, Eigen's SIMD), for comparison. The
+  # floating-point policy's -ffp-contract=off -fno-fast-math come after these options and win.
+  add_executable(tick_benchmark_fast bench/tick_benchmark.cpp)
+  target_link_libraries(tick_benchmark_fast PRIVATE bbip_bench_paper_blob bbip_warnings benchmark::benchmark)
+  target_compile_definitions(tick_benchmark_fast PRIVATE BBIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_options(tick_benchmark_fast PRIVATE -march=native -ffast-math -ffp-contract=fast -UEIGEN_DONT_VECTORIZE)
 endif()
-# The same code vectorised for this machine (-march=native, Eigen's SIMD), for comparison. The
-# floating-point policy's -ffp-contract=off -fno-fast-math come after these options and win.
-add_executable(tick_benchmark_fast bench/tick_benchmark.cpp)
-target_link_libraries(tick_benchmark_fast PRIVATE bbip_bench_paper_blob bbip_warnings benchmark::benchmark)
-target_compile_definitions(tick_benchmark_fast PRIVATE BBIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_compile_options(tick_benchmark_fast PRIVATE -march=native -ffast-math -ffp-contract=fast -UEIGEN_DONT_VECTORIZE)
 # A smoke run so the benchmark binary keeps working (one short repetition, no timing asserted).
 add_test(NAME bench.tick_smoke COMMAND tick_benchmark --benchmark_filter=-Latency --benchmark_min_time=0.01)
 set_tests_properties(bench.tick_smoke PROPERTIES LABELS runtime)
