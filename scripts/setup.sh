@@ -40,7 +40,7 @@ fetch_ccd_source() {
     $SUDO apt-get update -qq
   fi
   $SUDO mkdir -p "$CCD_SOURCE_ROOT"
-  (cd "$CCD_SOURCE_ROOT" && $SUDO apt-get source -qq "libccd=$(dpkg-query -W -f='${source:Version}' libccd-dev)" 2>&1 | grep -v '^W: Download is performed unsandboxed' || true)
+  (cd "$CCD_SOURCE_ROOT" && $SUDO apt-get source -qq "libccd=$(dpkg-query -W -f='${source:Version}\n' libccd-dev | head -n 1)" 2>&1 | grep -v '^W: Download is performed unsandboxed' || true)
   [ -f "$CCD_SOURCE_DIR/src/ccd.c" ] || { echo "setup: apt-get source libccd failed" >&2; exit 1; }
 }
 
