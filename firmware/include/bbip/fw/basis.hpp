@@ -6,16 +6,18 @@
 
 #include "bbip/blob/verify.hpp"
 #include "bbip/detmath.hpp"
+#include "bbip/fw/lanes.hpp"
 
 namespace bbip::fw {
 
 // One basis function's value at `phase`: exp(-(phase - centre)^2 x inv_two_width), with
-// inv_two_width = 1 / 2w. The one basis function of the project: the filter's (float) and the
-// trainer's basis fit (double, host_tools/src/train.cpp).
-template <typename Scalar>
-Scalar gaussian_basis(Scalar phase, Scalar centre, Scalar inv_two_width) {
-  const Scalar d = phase - centre;
-  return detmath::exp(-(d * d) * inv_two_width);
+// inv_two_width = 1 / 2w. The one basis function of the project: the filter's (float, one phase
+// or a vector of them) and the trainer's basis fit (double, host_tools/src/train.cpp).
+template <typename V, typename Scalar>
+V gaussian_basis(V phase, Scalar centre, Scalar inv_two_width) {
+  using L = detmath::detail::Lane<V>;
+  const V d = phase - L::splat(centre);
+  return detmath::exp(-(d * d) * L::splat(inv_two_width));
 }
 
 template <typename Shape, typename Scalar>
@@ -33,6 +35,27 @@ class Basis {
   void at(const Shape& sh, Scalar phase, Scalar* phi) const {
     for (int b = 0; b < sh.basis(); ++b)
       phi[b] = gaussian_basis(phase, centre_[b], inv_two_width_);
+  }
+
+  // phi[j][0..basis()) at phase_of(j) for j < n, a vector of members at a time (the lanes of a
+  // vector past n compute phase 0 and are not stored): the bits of at() for each member.
+  template <typename PhaseOf>
+  void at_members(const Shape& sh, int n, const PhaseOf& phase_of,
+                  Scalar (*phi)[Shape::kMaxBasis]) const {
+    using L = Lanes<Scalar>;
+    constexpr int kK = L::kCount;
+    for (int j0 = 0; j0 < n; j0 += kK) {
+      Scalar ph[kK];
+      for (int k = 0; k < kK; ++k)
+        ph[k] = j0 + k < n ? phase_of(j0 + k) : Scalar(0);
+      const typename L::V phase = L::load(ph);
+      for (int b = 0; b < sh.basis(); ++b) {
+        Scalar out[kK];
+        L::store(out, gaussian_basis(phase, centre_[b], inv_two_width_));
+        for (int k = 0; k < kK && j0 + k < n; ++k)
+          phi[j0 + k][b] = out[k];
+      }
+    }
   }
 
  private:

@@ -9,6 +9,7 @@
 #include "bbip/fw/basis.hpp"
 #include "bbip/fw/ensemble.hpp"
 #include "bbip/fw/gaussian.hpp"
+#include "bbip/fw/lanes.hpp"
 #include "bbip/fw/rng.hpp"
 
 namespace bbip::fw {
@@ -17,6 +18,10 @@ template <typename Shape, typename Scalar>
 class EnkfUpdate {
   static constexpr int kDo = Shape::kMaxObserved;
   static constexpr int kPhase = blob::state::kPhase;
+  using L = Lanes<Scalar>;
+  using V = typename L::V;
+  static constexpr int kLanes = L::kCount;
+  static constexpr int kStride = Ensemble<Shape, Scalar>::kStride;
 
  public:
   void load(const Shape& sh, const blob::ModelView& view) {
@@ -41,10 +46,11 @@ class EnkfUpdate {
       Scalar* hmean = hmean_[c];
       for (int o = 0; o < sh.observed(); ++o)
         hmean[o] = Scalar(0);
+      basis.at_members(
+          sh, n, [&](int j) { return ens.member(off + j)[kPhase]; }, phi_ + off);
       for (int j = 0; j < n; ++j) {
         const Scalar* x = ens.member(off + j);
-        Scalar* phi = phi_[off + j];
-        basis.at(sh, x[kPhase], phi);
+        const Scalar* phi = phi_[off + j];
         for (int o = 0; o < sh.observed(); ++o) {
           const Scalar* w = x + blob::state::weight(o, 0, sh.basis());
           Scalar acc = Scalar(0);
@@ -78,80 +84,96 @@ class EnkfUpdate {
     const Scalar inv_n = Scalar(1) / static_cast<Scalar>(n);
     const Scalar* hmean = hmean_[c];
     const Scalar(&Ls)[kDo][kDo] = Ls_[c];
-    for (int s = 0; s < ns; ++s)
-      xmean_[s] = Scalar(0);
-    for (int j = 0; j < n; ++j) {
-      const Scalar* __restrict x = ens.member(off + j);
-      Scalar* __restrict xm = xmean_;
-      for (int s = 0; s < ns; ++s)
-        xm[s] += x[s];
-    }
-    for (int s = 0; s < ns; ++s)
-      xmean_[s] *= inv_n;
-    // Cross-covariance P[o][s] = sum_j HA[j][o] (x_j[s] - xmean[s]) / (n - 1), member-major.
-    for (int o = 0; o < no; ++o) {
-      for (int s = 0; s < ns; ++s)
-        P_[o][s] = Scalar(0);
-    }
-    // (__restrict: the rows do not alias, so the compiler vectorises across s; every sum keeps
-    // its serial order over members, so the result is the same on every SIMD width.)
-    for (int j = 0; j < n; ++j) {
-      const Scalar* __restrict x = ens.member(off + j);
-      const Scalar* __restrict xm = xmean_;
-      Scalar* __restrict dx = dx_;
-      for (int s = 0; s < ns; ++s)
-        dx[s] = x[s] - xm[s];
-      for (int o = 0; o < no; ++o) {
-        const Scalar h = H_[off + j][o];
-        Scalar* __restrict pr = P_[o];
-        for (int s = 0; s < ns; ++s)
-          pr[s] += h * dx[s];
-      }
-    }
-    // Per member: g_j = p S^-1 (y + e_j - h_j) / (n - 1), then x_j += P^T g_j.
-    const Scalar pc = p * inv_n1;
-    bool ok = true;
-    for (int j = 0; j < n; ++j) {
-      Scalar e[kDo];
+    // The state mean and the cross-covariance P[o][s] = sum_j HA[j][o] (x_j[s] - xmean[s]) /
+    // (n - 1), a vector of state entries at a time with the nine sums of each in registers
+    // (register blocking: every member row is read once per vector for all of them). Each sum
+    // runs over the members in order, as it would one entry at a time: the same bits on every
+    // SIMD width.
+    const int vectors = (ns + kLanes - 1) / kLanes;
+    for (int v = 0; v < vectors; ++v) {
+      const int s0 = v * kLanes;
+      V sum = V{};
+      for (int j = 0; j < n; ++j)
+        sum += L::load(ens.member(off + j) + s0);
+      const V xm = sum * L::splat(inv_n);
+      V acc[kDo];
       for (int o = 0; o < no; ++o)
-        e[o] = rng.template normal<Scalar>();
-      Scalar v[kDo];
-      for (int o = 0; o < no; ++o) {
-        Scalar pert = Scalar(0);
-        for (int m = 0; m <= o; ++m)
-          pert += Lr_[o][m] * e[m];
-        v[o] = y[o] + pert - (H_[off + j][o] + hmean[o]);
+        acc[o] = V{};
+      for (int j = 0; j < n; ++j) {
+        const V dx = L::load(ens.member(off + j) + s0) - xm;
+        const Scalar* h = H_[off + j];
+        for (int o = 0; o < no; ++o)
+          acc[o] += L::splat(h[o]) * dx;
       }
-      // Solve S g = v with S = Ls Ls^T.
+      for (int o = 0; o < no; ++o)
+        L::store(P_[o] + s0, acc[o]);
+    }
+    // Per member: g_j = p S^-1 (y + e_j - h_j) / (n - 1), then x_j += P^T g_j. The gains of a
+    // vector of members at a time, each lane one member's operations in their order (the lanes
+    // past the last member compute with zeros and are not kept); e_j are member j's next
+    // observed() normal draws.
+    const Scalar pc = p * inv_n1;
+    for (int j0 = 0; j0 < n; j0 += kLanes) {
+      const int count = n - j0 < kLanes ? n - j0 : kLanes;
+      Scalar draws[kLanes * kDo];
+      rng.normals(draws, count * no);
+      V e[kDo], h[kDo], g[kDo];
       for (int o = 0; o < no; ++o) {
-        Scalar acc = v[o];
+        Scalar ek[kLanes], hk[kLanes];
+        for (int k = 0; k < kLanes; ++k) {
+          ek[k] = k < count ? draws[k * no + o] : Scalar(0);
+          hk[k] = k < count ? H_[off + j0 + k][o] : Scalar(0);
+        }
+        e[o] = L::load(ek);
+        h[o] = L::load(hk);
+      }
+      for (int o = 0; o < no; ++o) {
+        V pert = V{};
+        for (int m = 0; m <= o; ++m)
+          pert += L::splat(Lr_[o][m]) * e[m];
+        const V v = L::splat(y[o]) + pert - (h[o] + L::splat(hmean[o]));
+        // Solve S g = v with S = Ls Ls^T: forward here, backward below.
+        V acc = v;
         for (int m = 0; m < o; ++m)
-          acc -= Ls[o][m] * G_[j][m];
-        G_[j][o] = acc / Ls[o][o];
+          acc -= L::splat(Ls[o][m]) * g[m];
+        g[o] = acc / L::splat(Ls[o][o]);
       }
       for (int o = no - 1; o >= 0; --o) {
-        Scalar acc = G_[j][o];
+        V acc = g[o];
         for (int m = o + 1; m < no; ++m)
-          acc -= Ls[m][o] * G_[j][m];
-        G_[j][o] = acc / Ls[o][o];
+          acc -= L::splat(Ls[m][o]) * g[m];
+        g[o] = acc / L::splat(Ls[o][o]);
       }
       for (int o = 0; o < no; ++o) {
-        G_[j][o] *= pc;
-        ok = ok && finite(G_[j][o]);
+        Scalar gk[kLanes];
+        L::store(gk, g[o] * L::splat(pc));
+        for (int k = 0; k < count; ++k)
+          G_[j0 + k][o] = gk[k];
       }
+    }
+    bool ok = true;
+    for (int j = 0; j < n; ++j) {
+      for (int o = 0; o < no; ++o)
+        ok = ok && finite(G_[j][o]);
     }
     for (int o = 0; o < no && ok; ++o) {
       for (int s = 0; s < ns; ++s)
         ok = ok && finite(P_[o][s]);
     }
     if (!ok) return false;
+    // x_j += P^T g_j: the member's row a vector at a time, its nine gains in registers, each
+    // entry's terms added in the order of o.
     for (int j = 0; j < n; ++j) {
-      Scalar* __restrict x = ens.member(off + j);
-      for (int o = 0; o < no; ++o) {
-        const Scalar g = G_[j][o];
-        const Scalar* __restrict pr = P_[o];
-        for (int s = 0; s < ns; ++s)
-          x[s] += g * pr[s];
+      Scalar* x = ens.member(off + j);
+      V g[kDo];
+      for (int o = 0; o < no; ++o)
+        g[o] = L::splat(G_[j][o]);
+      for (int v = 0; v < vectors; ++v) {
+        const int s0 = v * kLanes;
+        V acc = L::load(x + s0);
+        for (int o = 0; o < no; ++o)
+          acc += g[o] * L::load(P_[o] + s0);
+        L::store(x + s0, acc);
       }
       ens.bound(c, x);
     }
@@ -162,13 +184,12 @@ class EnkfUpdate {
   Scalar R_[kDo][kDo] = {};
   Scalar Lr_[kDo][kDo] = {};
   Scalar phi_[Shape::kMaxMembers][Shape::kMaxBasis] = {};
-  Scalar H_[Shape::kMaxMembers][kDo] = {};  // predicted observations, then their deviations HA
+  // Predicted observations, then their deviations HA; rows of whole vectors (centred_covariance).
+  Scalar H_[Shape::kMaxMembers][L::padded(kDo)] = {};
   Scalar hmean_[Shape::kMaxClasses][kDo] = {};
   Scalar Ls_[Shape::kMaxClasses][kDo][kDo] = {};
   Scalar G_[Shape::kMaxClassMembers][kDo] = {};  // gains
-  Scalar P_[kDo][Shape::kMaxState] = {};
-  Scalar xmean_[Shape::kMaxState] = {};
-  Scalar dx_[Shape::kMaxState] = {};
+  Scalar P_[kDo][kStride] = {};
 };
 
 }  // namespace bbip::fw

@@ -2,8 +2,10 @@
 // velocity, the weights of every DoF; blob::state), and the predict step (paper Sec. III-B).
 //
 // Members are rows (member-major, each member's state contiguous), so the big products of the
-// update run over contiguous state with serial sums over members: vectorisable across the state
-// and bit-identical on every SIMD width (DESIGN.md section 8).
+// update run over contiguous state with serial sums over members: vectorised across the state
+// and bit-identical on every SIMD width (DESIGN.md section 8). Each row is padded with zeros to
+// whole vectors (kStride), which the products read and write like the state and nothing else
+// reads.
 #pragma once
 
 #include <cstdint>
@@ -12,6 +14,7 @@
 #include "bbip/blob/verify.hpp"
 #include "bbip/detmath.hpp"
 #include "bbip/fw/gaussian.hpp"
+#include "bbip/fw/lanes.hpp"
 #include "bbip/fw/rng.hpp"
 
 namespace bbip::fw {
@@ -21,6 +24,7 @@ class Ensemble {
  public:
   static constexpr int kPhase = blob::state::kPhase;
   static constexpr int kVelocity = blob::state::kPhaseVelocity;
+  static constexpr int kStride = Lanes<Scalar>::padded(Shape::kMaxState);  // a row's length
 
   void load(const Shape& sh, const blob::ModelView& view) {
     // Q = q [[1/4, 1/2], [1/2, 1]] is rank one: noise = sqrt(q) z (1/2, 1).
@@ -42,6 +46,8 @@ class Ensemble {
           X_[off + j][s] = static_cast<Scalar>(
               view.ensemble[c](static_cast<std::uint32_t>(j), static_cast<std::uint32_t>(s)));
         }
+        for (int s = sh.state(); s < kStride; ++s)
+          X_[off + j][s] = Scalar(0);
       }
     }
   }
@@ -49,9 +55,10 @@ class Ensemble {
   // Every member of every class (also the unlikely ones): phase += phase velocity, process noise
   // from the seeded generator, phase clipped to [0, 1].
   void predict(const Shape& sh, Rng& rng) {
+    rng.normals(noise_, sh.members());
     for (int j = 0; j < sh.members(); ++j) {
       Scalar* x = X_[j];
-      const Scalar z = q_sqrt_ * rng.template normal<Scalar>();
+      const Scalar z = q_sqrt_ * noise_[j];
       Scalar phase = x[kPhase] + x[kVelocity] + Scalar(0.5) * z;
       x[kVelocity] = x[kVelocity] + z;
       x[kPhase] = clamp(phase, Scalar(0), Scalar(1));
@@ -68,7 +75,8 @@ class Ensemble {
   const Scalar* member(int j) const { return X_[j]; }
 
  private:
-  Scalar X_[Shape::kMaxMembers][Shape::kMaxState] = {};
+  Scalar X_[Shape::kMaxMembers][kStride] = {};
+  Scalar noise_[Shape::kMaxMembers] = {};  // this predict's standard normal draws
   Scalar vmax_[Shape::kMaxClasses] = {};
   Scalar q_sqrt_ = Scalar(0);
 };

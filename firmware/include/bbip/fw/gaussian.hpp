@@ -3,6 +3,7 @@
 #pragma once
 
 #include "bbip/detmath.hpp"
+#include "bbip/fw/lanes.hpp"
 
 namespace bbip::fw {
 
@@ -77,10 +78,15 @@ bool gaussian_loglik(const Scalar (&A)[N][N], int n, const Scalar* mean, const S
 
 // rows[0..count) hold samples of n values and `mean` their sum: makes `mean` the mean, the rows
 // the deviations from it, and out = sum_j dev_j dev_j^T / (count - 1) + add (nothing added when
-// add is null).
-template <int N, typename Scalar>
-void centred_covariance(Scalar (*rows)[N], int count, int n, Scalar* mean, const Scalar (*add)[N],
+// add is null). Row a of the sum a vector of columns b <= a at a time (rows are R long, R whole
+// vectors, bbip/fw/lanes.hpp), each entry summed over j in order: the bits of one entry at a time.
+template <int R, int N, typename Scalar>
+void centred_covariance(Scalar (*rows)[R], int count, int n, Scalar* mean, const Scalar (*add)[N],
                         Scalar (&out)[N][N]) {
+  using L = Lanes<Scalar>;
+  using V = typename L::V;
+  constexpr int kK = L::kCount;
+  static_assert(R % kK == 0 && R >= N, "rows of whole vectors");
   const Scalar inv_n1 = Scalar(1) / static_cast<Scalar>(count - 1);
   const Scalar inv_n = Scalar(1) / static_cast<Scalar>(count);
   for (int o = 0; o < n; ++o)
@@ -90,12 +96,23 @@ void centred_covariance(Scalar (*rows)[N], int count, int n, Scalar* mean, const
       rows[j][o] -= mean[o];
   }
   for (int a = 0; a < n; ++a) {
-    for (int b = 0; b <= a; ++b) {
-      Scalar acc = Scalar(0);
-      for (int j = 0; j < count; ++j)
-        acc += rows[j][a] * rows[j][b];
-      out[a][b] = add != nullptr ? acc * inv_n1 + add[a][b] : acc * inv_n1;
-      out[b][a] = out[a][b];
+    const int vectors = a / kK + 1;  // columns 0..a
+    V acc[R / kK];
+    for (int v = 0; v < vectors; ++v)
+      acc[v] = V{};
+    for (int j = 0; j < count; ++j) {
+      const V ra = L::splat(rows[j][a]);
+      for (int v = 0; v < vectors; ++v)
+        acc[v] += ra * L::load(rows[j] + v * kK);
+    }
+    for (int v = 0; v < vectors; ++v) {
+      Scalar sums[kK];
+      L::store(sums, acc[v]);
+      for (int k = 0; k < kK && v * kK + k <= a; ++k) {
+        const int b = v * kK + k;
+        out[a][b] = add != nullptr ? sums[k] * inv_n1 + add[a][b] : sums[k] * inv_n1;
+        out[b][a] = out[a][b];
+      }
     }
   }
 }

@@ -15,6 +15,7 @@
 #include "bbip/fw/ensemble.hpp"
 #include "bbip/fw/frame_lookahead.hpp"
 #include "bbip/fw/gaussian.hpp"
+#include "bbip/fw/lanes.hpp"
 
 namespace bbip::fw {
 
@@ -50,12 +51,20 @@ class PriorPredictive {
     Scalar sum[kDo];
     for (int o = 0; o < sh.observed(); ++o)
       sum[o] = Scalar(0);
+    // The look-ahead's basis values are computed on every tick, also while its window fills
+    // (after the start or a gap) and they go unused: the same work on every update tick.
+    const Scalar span = ahead.span();
+    basis.at_members(
+        sh, n,
+        [&](int j) {
+          const Scalar* x = ens.member(off + j);
+          return clamp(x[kPhase] - span * x[kVelocity], Scalar(0), Scalar(1));
+        },
+        past_);
     for (int j = 0; j < n; ++j) {
       const Scalar* phi = member_basis(off + j);
-      // The look-ahead's basis values are computed on every tick, also while its window fills
-      // (after the start or a gap) and they go unused: the same work on every update tick.
       Scalar phi_ahead[kB];
-      ahead_basis(sh, basis, ahead, ens.member(off + j), phi, phi_ahead);
+      ahead_basis(sh, ahead, phi, past_[j], phi_ahead);
       demo_observation(sh, prior, j, ahead.ahead() ? phi_ahead : phi, D_[j], sum);
     }
     const Scalar(*none)[kDo] = nullptr;                            // nothing added
@@ -77,13 +86,10 @@ class PriorPredictive {
  private:
   // The basis values that read a member's demo where the frame ahead reads the person: a
   // straight line through the demo at the member's phase and k ticks before it, T ticks on:
-  // (1 + T / k) phi(phase) - (T / k) phi(phase - k x phase velocity). Demo observations are
-  // linear in the basis values, so this is the demo extrapolated.
-  static void ahead_basis(const Shape& sh, const Basis<Shape, Scalar>& basis,
-                          const FrameLookahead<Shape, Scalar>& ahead, const Scalar* x,
-                          const Scalar* phi, Scalar* out) {
-    Scalar past[kB];
-    basis.at(sh, clamp(x[kPhase] - ahead.span() * x[kVelocity], Scalar(0), Scalar(1)), past);
+  // (1 + T / k) phi(phase) - (T / k) phi(phase - k x phase velocity) (`past`, clamped to [0, 1]).
+  // Demo observations are linear in the basis values, so this is the demo extrapolated.
+  static void ahead_basis(const Shape& sh, const FrameLookahead<Shape, Scalar>& ahead,
+                          const Scalar* phi, const Scalar* past, Scalar* out) {
     for (int b = 0; b < sh.basis(); ++b)
       out[b] = (Scalar(1) + ahead.gain()) * phi[b] - ahead.gain() * past[b];
   }
@@ -107,7 +113,9 @@ class PriorPredictive {
   }
 
   Scalar N_[kDo][kDo] = {};
-  Scalar D_[Shape::kMaxClassMembers][kDo] = {};  // the members' demo observations
+  // The members' demo observations; rows of whole vectors (centred_covariance).
+  Scalar D_[Shape::kMaxClassMembers][Lanes<Scalar>::padded(kDo)] = {};
+  Scalar past_[Shape::kMaxClassMembers][kB] = {};  // basis values k ticks before each member
   Scalar mean_[Shape::kMaxClasses][kDo] = {};
   Scalar cov_[Shape::kMaxClasses][kDo][kDo] = {};
   Scalar loglik_[Shape::kMaxClasses] = {};

@@ -8,6 +8,7 @@
 #include <cstdint>
 
 #include "bbip/detmath.hpp"
+#include "bbip/fw/lanes.hpp"
 
 namespace bbip::fw {
 
@@ -56,17 +57,49 @@ class Rng {
   // Standard normal deviate; Box-Muller yields two per pair of uniforms.
   template <typename T>
   T normal() {
-    if (has_spare_) {
+    T z;
+    normals(&z, 1);
+    return z;
+  }
+
+  // out[0..count): the next count standard normal deviates, the same as count calls of
+  // normal(). Box-Muller in pairs (u1, u2 drawn in turn; r cos a first, then r sin a, kept as
+  // the spare when count runs out), a vector of pairs at a time (bbip/fw/lanes.hpp).
+  template <typename T>
+  void normals(T* out, int count) {
+    using L = Lanes<T>;
+    constexpr int kK = L::kCount;
+    int i = 0;
+    if (has_spare_ && count > 0) {
+      out[i++] = static_cast<T>(spare_);
       has_spare_ = false;
-      return static_cast<T>(spare_);
     }
-    const T u1 = uniform<T>();
-    const T u2 = uniform<T>();
-    const T r = detmath::sqrt(T(-2) * detmath::log(u1));
-    const T a = T(6.283185307179586476925) * u2;
-    spare_ = static_cast<double>(r * detmath::sin(a));
-    has_spare_ = true;
-    return r * detmath::cos(a);
+    const int pairs = (count - i + 1) / 2;
+    for (int p0 = 0; p0 < pairs; p0 += kK) {
+      T u1[kK], u2[kK];
+      for (int k = 0; k < kK; ++k) {
+        const bool used = p0 + k < pairs;  // the lanes past the last pair draw nothing
+        u1[k] = used ? uniform<T>() : T(1);
+        u2[k] = used ? uniform<T>() : T(0);
+      }
+      using V = typename L::V;
+      const V r = detmath::sqrt(L::splat(T(-2)) * detmath::log(L::load(u1)));
+      const V a = L::splat(T(6.283185307179586476925)) * L::load(u2);
+      V sin_a, cos_a;
+      detmath::sincos(a, &sin_a, &cos_a);
+      T zc[kK], zs[kK];
+      L::store(zc, r * cos_a);
+      L::store(zs, r * sin_a);
+      for (int k = 0; k < kK && p0 + k < pairs; ++k) {
+        out[i++] = zc[k];
+        if (i < count) {
+          out[i++] = zs[k];
+        } else {
+          spare_ = static_cast<double>(zs[k]);
+          has_spare_ = true;
+        }
+      }
+    }
   }
 
  private:
