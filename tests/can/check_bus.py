@@ -7,9 +7,9 @@ frame the DBC does not describe fails the check. Then, by scenario:
                 of the hug equal to the gated command `bbip replay` computes for the observations
                 the firmware used (rebuilt from the log), in drive counts;
   estop         the RPDOs of the first tick after the e-stop frame are all quick stop;
-  mocap_loss    hold within the mocap timeout of the last sample, the arms at rest, hugging
+  mocap_loss    hold on the first tick past the mocap timeout, the arms at rest, hugging
                 again on the first sample after the gap;
-  heartbeat     fault within the heartbeat timeout of the silent drive's last heartbeat, quick
+  heartbeat     fault on the first tick past the heartbeat timeout of the silent drive, quick
                 stop to every drive from that tick;
   back_pressure frames refused (the firmware's summary), every target that went out within the
                 joints' speed limit for the ticks since that drive's last target, no crash;
@@ -332,8 +332,15 @@ def scenario_mocap_loss(frames, ticks, a):
     h = holds[0]
     last_used = max(i for i in range(h) if ticks[i]["flags"] & FLAG_USED)
     gap = (ticks[h]["t_sync"] - ticks[last_used]["t_sync"]) * 1e3
-    check(gap <= a.mocap_timeout_ms + 1e3 / TICK_HZ + 1.0,
-          f"hold {gap:.1f} ms after the last sample (timeout {a.mocap_timeout_ms:.0f} ms)")
+    # On the first tick past the timeout: the tick before it had not reached it (within a
+    # millisecond of timestamp noise). On the 120 Hz grid that is a hold within a tick of the
+    # timeout; when the machine makes the firmware skip ticks (overruns), it is the first tick
+    # the firmware ran after it.
+    before = (ticks[h - 1]["t_sync"] - ticks[last_used]["t_sync"]) * 1e3
+    check(before <= a.mocap_timeout_ms + 1.0,
+          f"hold {gap:.1f} ms after the last sample, on the first tick past the timeout "
+          f"({a.mocap_timeout_ms:.0f} ms; the tick before: {before:.1f} ms)")
+    check(gap >= a.mocap_timeout_ms - 1e3 / TICK_HZ - 1.0, "not before the timeout")
     back = next((i for i in range(h, len(ticks)) if ticks[i]["flags"] & FLAG_USED), None)
     check(back is not None and ticks[back].get("state") == HUGGING,
           "hugging again on the first sample after the gap")
@@ -356,8 +363,13 @@ def scenario_heartbeat(frames, ticks, a):
     f = faults[0]
     last = max(t for t in hb if t < ticks[f]["t_sync"])
     gap = (ticks[f]["t_sync"] - last) * 1e3
-    check(gap <= a.heartbeat_timeout_ms + 2e3 / TICK_HZ,
-          f"fault {gap:.1f} ms after node {node}'s last heartbeat (timeout {a.heartbeat_timeout_ms:.0f} ms)")
+    # On the first tick past the timeout (as the mocap hold above), within a tick: the
+    # heartbeat's receive time falls anywhere in a tick.
+    before = (ticks[f - 1]["t_sync"] - last) * 1e3
+    check(before <= a.heartbeat_timeout_ms + 1e3 / TICK_HZ,
+          f"fault {gap:.1f} ms after node {node}'s last heartbeat, on the first tick past the "
+          f"timeout ({a.heartbeat_timeout_ms:.0f} ms; the tick before: {before:.1f} ms)")
+    check(gap >= a.heartbeat_timeout_ms - 2e3 / TICK_HZ, "not before the timeout")
     check(all(cw == QUICK_STOP for cw, _ in ticks[f]["rpdo"].values()) and len(ticks[f]["rpdo"]) == 14,
           "quick stop to every drive in the fault's tick")
     if a.expect_recovery:
