@@ -44,6 +44,22 @@ add_test(NAME runtime.golden_hash
   COMMAND golden_hash ${PROJECT_SOURCE_DIR}/tests/golden/left_high_to_right_high_s01_d01.csv
           ${PROJECT_SOURCE_DIR}/tests/golden/golden_replay.hash)
 set_tests_properties(runtime.golden_hash PROPERTIES LABELS "runtime;timing")
+# The same replay with the firmware built for the host's widest SIMD (-march=native: 64-byte
+# vectors with AVX-512, bbip/fw/lanes.hpp): wider vectors, the same operations, the same hash.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND NOT BBIP_SANITIZE)
+  add_library(bbip_firmware_default_wide STATIC ${PROJECT_SOURCE_DIR}/firmware/src/default_filter.cpp)
+  target_link_libraries(bbip_firmware_default_wide PUBLIC bbip_firmware bbip_model_hug_default
+    PRIVATE bbip_warnings bbip_firmware_flags)
+  add_executable(golden_hash_wide firmware/golden_hash.cpp)
+  target_link_libraries(golden_hash_wide PRIVATE bbip_firmware_default_wide bbip_warnings)
+  foreach(t bbip_firmware_default_wide golden_hash_wide)
+    target_compile_options(${t} PRIVATE -march=native)
+  endforeach()
+  add_test(NAME runtime.golden_hash_wide_simd
+    COMMAND golden_hash_wide ${PROJECT_SOURCE_DIR}/tests/golden/left_high_to_right_high_s01_d01.csv
+            ${PROJECT_SOURCE_DIR}/tests/golden/golden_replay.hash)
+  set_tests_properties(runtime.golden_hash_wide_simd PROPERTIES LABELS "runtime;timing")
+endif()
 
 # The firmware library must not reference any allocator: nm over the default firmware filter,
 # the verifier and the model data (DESIGN.md section 5).
@@ -253,10 +269,20 @@ if(NOT BBIP_SANITIZE)
     FIXTURES_REQUIRED tick_cost)
   # The same code vectorised for this machine (-march=native, Eigen's SIMD), for comparison. The
   # floating-point policy's -ffp-contract=off -fno-fast-math come after these options and win.
-  add_executable(tick_benchmark_fast bench/tick_benchmark.cpp)
-  target_link_libraries(tick_benchmark_fast PRIVATE bbip_bench_paper_blob bbip_warnings benchmark::benchmark)
-  target_compile_definitions(tick_benchmark_fast PRIVATE BBIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_compile_options(tick_benchmark_fast PRIVATE -march=native -ffast-math -ffp-contract=fast -UEIGEN_DONT_VECTORIZE)
+  # The same benchmark for the host's widest SIMD, bit-exact (the policy's flags still apply:
+  # the vectors are wider, the operations the same), and with fast math for real: the flags are
+  # the source file's own (tick_benchmark_fast.cpp includes tick_benchmark.cpp), which come after
+  # the policy's on the command line. tests/bench/side_by_side.sh runs all three.
+  add_executable(tick_benchmark_wide bench/tick_benchmark.cpp)
+  add_executable(tick_benchmark_fast bench/tick_benchmark_fast.cpp)
+  foreach(t tick_benchmark_wide tick_benchmark_fast)
+    target_link_libraries(${t} PRIVATE bbip_bench_paper_blob bbip_warnings benchmark::benchmark)
+    target_compile_definitions(${t} PRIVATE BBIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bench)
+  endforeach()
+  target_compile_options(tick_benchmark_wide PRIVATE -march=native)
+  set_source_files_properties(bench/tick_benchmark_fast.cpp PROPERTIES
+    COMPILE_OPTIONS "-march=native;-ffast-math;-ffp-contract=fast;-UEIGEN_DONT_VECTORIZE")
 endif()
 # A smoke run so the benchmark binary keeps working (one short repetition, no timing asserted).
 add_test(NAME bench.tick_smoke COMMAND tick_benchmark --benchmark_filter=-Latency --benchmark_min_time=0.01)

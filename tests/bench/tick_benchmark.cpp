@@ -3,9 +3,10 @@
 //   build/release/bin/tick_benchmark --benchmark_filter=-Latency --benchmark_repetitions=5
 //     --benchmark_report_aggregates_only
 // and the latency over 100,000 ticks (median, p99, max): --benchmark_filter=Latency.
-// tick_benchmark_fast is the same code vectorised for this machine (-march=native, Eigen's SIMD
-// paths): the project's floating-point policy still applies to it (no contraction, no
-// -ffast-math: its flags come last on the command line), for comparison.
+// The same code in three builds, side by side in tests/bench/side_by_side.sh: tick_benchmark
+// (the bit-exact default, SSE2 on x86-64), tick_benchmark_wide (the host's widest SIMD,
+// -march=native, still bit-exact: the same out_hash32) and tick_benchmark_fast (-march=native
+// -ffast-math -ffp-contract=fast after the policy's flags: FMA and reassociation, other bits).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -13,6 +14,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -55,6 +57,14 @@ std::vector<std::uint8_t> blob_copy(const std::uint8_t* blob, std::size_t size) 
   return copy;
 }
 
+// The tick, out of line so that callgrind can count it alone (--toggle-collect='one_tick*',
+// docs/performance.md).
+template <typename Filter>
+[[gnu::noinline]] bbip::fw::TickStatus one_tick(Filter& f, const float* y,
+                                               typename Filter::Output* out) {
+  return f.tick(y, out);
+}
+
 template <typename Dims>
 void BM_Tick(benchmark::State& state, const std::uint8_t* blob_bytes, std::size_t size) {
   using Filter = bbip::fw::Controller<bbip::fw::ExactShape<Dims>, float>;
@@ -68,18 +78,39 @@ void BM_Tick(benchmark::State& state, const std::uint8_t* blob_bytes, std::size_
   float y[Dims::kObserved] = {0.7f, 0.0f, 0.85f, 0.55f, -0.2f, 0.3f, 0.55f, 0.2f, 0.3f};
   typename Filter::Output out;
   int t = 0;
+  // FNV-1a over the first kHashTicks ticks' outputs (the prediction and the gated command):
+  // equal between builds that give the same bits.
+  constexpr int kHashTicks = 960;
+  std::uint32_t hash = 2166136261u;
+  auto mix = [&hash](float v) {
+    std::uint32_t b;
+    std::memcpy(&b, &v, sizeof b);
+    for (int k = 0; k < 4; ++k) {
+      hash = (hash ^ ((b >> (8 * k)) & 0xFFu)) * 16777619u;
+    }
+  };
   std::vector<double> us;  // every tick's own duration, for the median, p99 and max
   us.reserve(static_cast<std::size_t>(std::max<benchmark::IterationCount>(state.max_iterations, 1 << 16)));
   for (auto _ : state) {
     y[5] = 0.1f + 0.4f * static_cast<float>(t % 480) / 480.0f;
     const auto t0 = std::chrono::steady_clock::now();
-    benchmark::DoNotOptimize(f->tick(y, &out));
+    benchmark::DoNotOptimize(one_tick(*f, y, &out));
     benchmark::ClobberMemory();
     const auto t1 = std::chrono::steady_clock::now();
     if (us.size() < us.capacity())
       us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    if (t < kHashTicks) {
+      for (float v : out.prediction.controlled)
+        mix(v);
+      for (float v : out.prediction.class_probability)
+        mix(v);
+      mix(out.prediction.phase);
+      for (float v : out.gate.command)
+        mix(v);
+    }
     if (++t % 480 == 0) f->reset();
   }
+  if (t >= kHashTicks) state.counters["out_hash32"] = static_cast<double>(hash);
   std::sort(us.begin(), us.end());
   if (!us.empty()) {
     state.counters["p50_us"] = us[us.size() / 2];
