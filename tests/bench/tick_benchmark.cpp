@@ -61,7 +61,7 @@ std::vector<std::uint8_t> blob_copy(const std::uint8_t* blob, std::size_t size) 
 // docs/performance.md).
 template <typename Filter>
 [[gnu::noinline]] bbip::fw::TickStatus one_tick(Filter& f, const float* y,
-                                               typename Filter::Output* out) {
+                                                typename Filter::Output* out) {
   return f.tick(y, out);
 }
 
@@ -83,14 +83,15 @@ void BM_Tick(benchmark::State& state, const std::uint8_t* blob_bytes, std::size_
   constexpr int kHashTicks = 960;
   std::uint32_t hash = 2166136261u;
   auto mix = [&hash](float v) {
-    std::uint32_t b;
+    std::uint32_t b = 0;
     std::memcpy(&b, &v, sizeof b);
     for (int k = 0; k < 4; ++k) {
       hash = (hash ^ ((b >> (8 * k)) & 0xFFu)) * 16777619u;
     }
   };
   std::vector<double> us;  // every tick's own duration, for the median, p99 and max
-  us.reserve(static_cast<std::size_t>(std::max<benchmark::IterationCount>(state.max_iterations, 1 << 16)));
+  us.reserve(
+      static_cast<std::size_t>(std::max<benchmark::IterationCount>(state.max_iterations, 1 << 16)));
   for (auto _ : state) {
     y[5] = 0.1f + 0.4f * static_cast<float>(t % 480) / 480.0f;
     const auto t0 = std::chrono::steady_clock::now();

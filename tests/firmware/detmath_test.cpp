@@ -1,4 +1,5 @@
 #include "bbip/detmath.hpp"
+#include "bbip/fw/lanes.hpp"
 #include "bbip/fw/rng.hpp"
 
 #include <gtest/gtest.h>
@@ -7,6 +8,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <vector>
 
 namespace {
 
@@ -183,6 +185,76 @@ TEST(Rng, NormalDeviatesHaveUnitMomentsAndFloatMatchesDouble) {
   EXPECT_NEAR(var, 1.0, 0.01);
   EXPECT_NEAR(static_cast<double>(beyond3) / n, 0.0027, 0.0006);  // Gaussian tails
   EXPECT_LT(worst, 1e-5);  // same uniforms: float and double differ by rounding only
+}
+
+// The vector evaluation (the target's SIMD width, bbip/fw/lanes.hpp) gives each lane the
+// scalar's bits, special values included, and floor is std::floor to the sign of a zero.
+template <typename T>
+void expect_lanes_give_scalar_bits() {
+  using L = bbip::fw::Lanes<T>;
+  constexpr int kK = L::kCount;
+  const T inf = std::numeric_limits<T>::infinity();
+  std::vector<T> xs = {T(0),
+                       -T(0),
+                       inf,
+                       -inf,
+                       std::numeric_limits<T>::quiet_NaN(),
+                       std::numeric_limits<T>::denorm_min(),
+                       std::numeric_limits<T>::min(),
+                       std::numeric_limits<T>::max(),
+                       T(-0.5),
+                       T(0.5),
+                       T(1e30),
+                       T(-1e30)};
+  for (int i = -40000; i <= 40000; ++i) {
+    xs.push_back(static_cast<T>(i) * T(1.3e-3));
+    xs.push_back(static_cast<T>(i) * T(0.37));
+    xs.push_back(std::ldexp(T(1.25), i % 160) * (i < 0 ? T(-1) : T(1)));
+  }
+  while (xs.size() % kK != 0)
+    xs.push_back(T(1));
+  auto same = [](T a, T b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  int bad = 0;
+  for (std::size_t i = 0; i < xs.size(); i += kK) {
+    const typename L::V v = L::load(&xs[i]);
+    T e[kK], lg[kK], sn[kK], cs[kK], fl[kK];
+    typename L::V s, c;
+    bbip::detmath::sincos(v, &s, &c);
+    L::store(e, bbip::detmath::exp(v));
+    L::store(lg, bbip::detmath::log(v));
+    L::store(sn, s);
+    L::store(cs, c);
+    L::store(fl, bbip::detmath::detail::floor(v));
+    for (int k = 0; k < kK; ++k) {
+      const T x = xs[i + static_cast<std::size_t>(k)];
+      bad += same(e[k], bbip::detmath::exp(x)) ? 0 : 1;
+      bad += same(lg[k], bbip::detmath::log(x)) ? 0 : 1;
+      bad += same(sn[k], bbip::detmath::sin(x)) ? 0 : 1;
+      bad += same(cs[k], bbip::detmath::cos(x)) ? 0 : 1;
+      bad += same(fl[k], std::floor(x)) || (x != x && fl[k] != fl[k]) ? 0 : 1;
+    }
+  }
+  EXPECT_EQ(bad, 0) << "of " << xs.size() << " arguments, " << kK << " lanes";
+}
+
+TEST(Detmath, VectorLanesGiveTheScalarBits) {
+  expect_lanes_give_scalar_bits<float>();
+  expect_lanes_give_scalar_bits<double>();
+}
+
+// normals(out, n) is the sequence of n calls of normal(), the spare carried across calls.
+TEST(Rng, BatchedNormalsAreTheSequenceOfSingleDraws) {
+  bbip::fw::Rng a(11), b(11);
+  int mismatches = 0, drawn = 0;
+  for (int n : {1, 2, 3, 7, 8, 9, 16, 17, 63, 81}) {
+    std::vector<float> batch(static_cast<std::size_t>(n));
+    a.normals(batch.data(), n);
+    for (int i = 0; i < n; ++i, ++drawn) {
+      const float one = b.normal<float>();
+      mismatches += std::memcmp(&one, &batch[static_cast<std::size_t>(i)], sizeof one) == 0 ? 0 : 1;
+    }
+  }
+  EXPECT_EQ(mismatches, 0) << "of " << drawn;
 }
 
 }  // namespace
