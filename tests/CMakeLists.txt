@@ -491,7 +491,8 @@ set_tests_properties(honesty.test_properties honesty.skip_check PROPERTIES LABEL
 if(NOT BBIP_SANITIZE)
   add_test(NAME honesty.doc_numbers
     COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/doc_numbers.py --build ${CMAKE_BINARY_DIR})
-  set_tests_properties(honesty.doc_numbers PROPERTIES LABELS honesty TIMEOUT 600)
+  # It runs the main job, whose bus hug times the guest at 120 Hz: alone, as the can tests.
+  set_tests_properties(honesty.doc_numbers PROPERTIES LABELS honesty TIMEOUT 900 RUN_SERIAL TRUE)
 endif()
 
 # Architecture (issue 19). A firmware-only build stands alone: -DBBIP_BUILD_HOST_TOOLS=OFF
