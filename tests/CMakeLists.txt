@@ -146,7 +146,8 @@ bbip_add_gtest(dataset_test LABELS dataset SOURCES host_tools/dataset_test.cpp)
 # (tests/can/uml.sh; DESIGN.md section 5) and runs the drive simulator, the board application
 # and the mocap player with candump capturing the bus, then check_bus.py decodes the log with
 # the DBC. They time the bus at 120 Hz, so they run alone (RUN_SERIAL); in the plain presets only
-# (ASan's shadow memory does not map inside the 512 MiB guest).
+# (ASan's shadow memory does not map inside the 512 MiB guest). A run on a starved machine is
+# repeated (run_scenario.sh, at most three runs of about a minute each): hence the timeout.
 # The DBC against the protocol's encoders: one frame of each kind, decoded with canmatrix.
 add_executable(protocol_frames firmware/protocol_frames.cpp)
 target_link_libraries(protocol_frames PRIVATE bbip_board bbip_warnings)
@@ -159,7 +160,7 @@ if(NOT BBIP_SANITIZE)
     add_test(NAME can.bus_${scenario}
       COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/can/run_scenario.sh ${scenario}
               ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/can/${scenario})
-    set_tests_properties(can.bus_${scenario} PROPERTIES LABELS can RUN_SERIAL TRUE TIMEOUT 180)
+    set_tests_properties(can.bus_${scenario} PROPERTIES LABELS can RUN_SERIAL TRUE TIMEOUT 600)
   endforeach()
 endif()
 
