@@ -6,12 +6,17 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
+start=$SECONDS
 for preset in release aarch64 cortex-m7 asan; do
   echo "=== preset $preset"
+  t0=$SECONDS
   cmake --preset "$preset" >/dev/null
   cmake --build --preset "$preset"
+  t1=$SECONDS
   junit="$PWD/build/$preset/ctest-junit.xml"
   rm -f "$junit"
   ctest --preset "$preset" --output-junit "$junit"
   scripts/check_skips.py "$junit"
+  echo "=== preset $preset: build $((t1 - t0)) s, tests $((SECONDS - t1)) s"
 done
+echo "=== every preset passed in $((SECONDS - start)) s"
