@@ -22,6 +22,8 @@ class EnkfUpdate {
   using V = typename L::V;
   static constexpr int kLanes = L::kCount;
   static constexpr int kStride = Ensemble<Shape, Scalar>::kStride;
+  static constexpr int kBlock = 32;       // members per block of the cross-covariance
+  static constexpr int kMeanVectors = 4;  // the state mean's vectors summed side by side
 
  public:
   void load(const Shape& sh, const blob::ModelView& view) {
@@ -86,27 +88,38 @@ class EnkfUpdate {
     const Scalar(&Ls)[kDo][kDo] = Ls_[c];
     // The state mean and the cross-covariance P[o][s] = sum_j HA[j][o] (x_j[s] - xmean[s]) /
     // (n - 1), a vector of state entries at a time with the nine sums of each in registers
-    // (register blocking: every member row is read once per vector for all of them). Each sum
-    // runs over the members in order, as it would one entry at a time: the same bits on every
-    // SIMD width.
+    // (register blocking: every member row is read once per vector for all of them). The members
+    // go in blocks whose HA entries are broadcast once into hb_, not once per vector; a block's
+    // rows stay in the cache while it runs over the vectors, and the sums carry over from block
+    // to block through P_. Each sum runs over the members in order, as it would one entry at a
+    // time: the same bits on every SIMD width.
     const int vectors = (ns + kLanes - 1) / kLanes;
-    for (int v = 0; v < vectors; ++v) {
-      const int s0 = v * kLanes;
-      V sum = V{};
-      for (int j = 0; j < n; ++j)
-        sum += L::load(ens.member(off + j) + s0);
-      const V xm = sum * L::splat(inv_n);
-      V acc[kDo];
-      for (int o = 0; o < no; ++o)
-        acc[o] = V{};
-      for (int j = 0; j < n; ++j) {
-        const V dx = L::load(ens.member(off + j) + s0) - xm;
-        const Scalar* h = H_[off + j];
+    int v0 = 0;
+    for (; v0 + kMeanVectors <= vectors; v0 += kMeanVectors)  // independent sums side by side
+      state_mean<kMeanVectors>(ens, off, n, v0, inv_n);
+    for (; v0 < vectors; ++v0)
+      state_mean<1>(ens, off, n, v0, inv_n);
+    for (int j0 = 0; j0 < n; j0 += kBlock) {
+      const int count = n - j0 < kBlock ? n - j0 : kBlock;
+      for (int k = 0; k < count; ++k) {
         for (int o = 0; o < no; ++o)
-          acc[o] += L::splat(h[o]) * dx;
+          hb_[k][o] = L::splat(H_[off + j0 + k][o]);
       }
-      for (int o = 0; o < no; ++o)
-        L::store(P_[o] + s0, acc[o]);
+      for (int v = 0; v < vectors; ++v) {
+        const int s0 = v * kLanes;
+        const V xm = L::load(xmean_ + s0);
+        V acc[kDo];
+        for (int o = 0; o < no; ++o)
+          acc[o] = j0 == 0 ? V{} : L::load(P_[o] + s0);
+        BBIP_UNROLL_VECTORS
+        for (int k = 0; k < count; ++k) {
+          const V dx = L::load(ens.member(off + j0 + k) + s0) - xm;
+          for (int o = 0; o < no; ++o)
+            acc[o] += hb_[k][o] * dx;
+        }
+        for (int o = 0; o < no; ++o)
+          L::store(P_[o] + s0, acc[o]);
+      }
     }
     // Per member: g_j = p S^-1 (y + e_j - h_j) / (n - 1), then x_j += P^T g_j. The gains of a
     // vector of members at a time, each lane one member's operations in their order (the lanes
@@ -168,6 +181,7 @@ class EnkfUpdate {
       V g[kDo];
       for (int o = 0; o < no; ++o)
         g[o] = L::splat(G_[j][o]);
+      BBIP_UNROLL_VECTORS
       for (int v = 0; v < vectors; ++v) {
         const int s0 = v * kLanes;
         V acc = L::load(x + s0);
@@ -181,6 +195,20 @@ class EnkfUpdate {
   }
 
  private:
+  // xmean_ over vectors [v0, v0 + K) of the n members from off: K sums side by side, each over
+  // the members in order.
+  template <int K>
+  void state_mean(const Ensemble<Shape, Scalar>& ens, int off, int n, int v0, Scalar inv_n) {
+    V sum[K] = {};
+    for (int j = 0; j < n; ++j) {
+      const Scalar* x = ens.member(off + j) + v0 * kLanes;
+      for (int k = 0; k < K; ++k)
+        sum[k] += L::load(x + k * kLanes);
+    }
+    for (int k = 0; k < K; ++k)
+      L::store(xmean_ + (v0 + k) * kLanes, sum[k] * L::splat(inv_n));
+  }
+
   Scalar R_[kDo][kDo] = {};
   Scalar Lr_[kDo][kDo] = {};
   Scalar phi_[Shape::kMaxMembers][Shape::kMaxBasis] = {};
@@ -190,6 +218,8 @@ class EnkfUpdate {
   Scalar Ls_[Shape::kMaxClasses][kDo][kDo] = {};
   Scalar G_[Shape::kMaxClassMembers][kDo] = {};  // gains
   Scalar P_[kDo][kStride] = {};
+  Scalar xmean_[kStride] = {};
+  V hb_[kBlock][kDo] = {};  // a block's HA entries, each broadcast to a vector
 };
 
 }  // namespace bbip::fw

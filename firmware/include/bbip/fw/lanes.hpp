@@ -23,6 +23,15 @@ inline constexpr int kSimdBytes = 16;
 inline constexpr int kSimdBytes = 0;  // no SIMD: one lane, Scalar itself
 #endif
 
+// Before a loop over vectors whose body is short: unrolled twice where there are vectors (fewer
+// loop instructions per vector, measured on x86-64), as written without them (unrolled, the
+// Cortex-M7's tick took 5 % more instructions).
+#if defined(__SSE2__) || defined(__ARM_NEON)
+#define BBIP_UNROLL_VECTORS _Pragma("GCC unroll 2")
+#else
+#define BBIP_UNROLL_VECTORS
+#endif
+
 template <typename Scalar, int Bytes = kSimdBytes>
 struct Lanes {
   typedef Scalar V __attribute__((vector_size(Bytes)));
