@@ -7,7 +7,14 @@
 // (the bit-exact default, SSE2 on x86-64), tick_benchmark_wide (the host's widest SIMD,
 // -march=native, still bit-exact: the same out_hash32) and tick_benchmark_fast (-march=native
 // -ffast-math -ffp-contract=fast after the policy's flags: FMA and reassociation, other bits).
+// Where the kernel lets a process count its own instructions (perf_event_open, user space only),
+// the tick benchmarks also report the median of each tick's retired instructions (instr_p50):
+// the count for the builds that valgrind cannot run (AVX-512).
 #include <benchmark/benchmark.h>
+#include <linux/perf_event.h>
+#include <sys/ioctl.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -57,6 +64,38 @@ std::vector<std::uint8_t> blob_copy(const std::uint8_t* blob, std::size_t size) 
   return copy;
 }
 
+// This thread's retired user-space instructions, from the CPU's counter; unavailable (ok() false)
+// where the kernel or the machine does not give it (perf_event_paranoid, a VM without a PMU).
+class InstructionCounter {
+ public:
+  InstructionCounter() {
+    perf_event_attr attr{};
+    attr.size = sizeof attr;
+    attr.type = PERF_TYPE_HARDWARE;
+    attr.config = PERF_COUNT_HW_INSTRUCTIONS;
+    attr.exclude_kernel = 1;
+    attr.exclude_hv = 1;
+    fd_ = static_cast<int>(syscall(SYS_perf_event_open, &attr, 0, -1, -1, 0));
+    if (fd_ >= 0 && ioctl(fd_, PERF_EVENT_IOC_ENABLE, 0) != 0) close_fd();
+  }
+  ~InstructionCounter() { close_fd(); }
+  InstructionCounter(const InstructionCounter&) = delete;
+  InstructionCounter& operator=(const InstructionCounter&) = delete;
+  bool ok() const { return fd_ >= 0; }
+  std::uint64_t read_count() const {
+    std::uint64_t n = 0;
+    if (fd_ >= 0 && ::read(fd_, &n, sizeof n) != static_cast<ssize_t>(sizeof n)) n = 0;
+    return n;
+  }
+
+ private:
+  void close_fd() {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = -1;
+  }
+  int fd_ = -1;
+};
+
 // The tick, out of line so that callgrind can count it alone (--toggle-collect='one_tick*',
 // docs/performance.md).
 template <typename Filter>
@@ -92,14 +131,20 @@ void BM_Tick(benchmark::State& state, const std::uint8_t* blob_bytes, std::size_
   std::vector<double> us;  // every tick's own duration, for the median, p99 and max
   us.reserve(
       static_cast<std::size_t>(std::max<benchmark::IterationCount>(state.max_iterations, 1 << 16)));
+  std::vector<double> instr;  // every tick's retired instructions, where they can be counted
+  const InstructionCounter counter;
+  if (counter.ok()) instr.reserve(us.capacity());
   for (auto _ : state) {
     y[5] = 0.1f + 0.4f * static_cast<float>(t % 480) / 480.0f;
     const auto t0 = std::chrono::steady_clock::now();
+    const std::uint64_t i0 = counter.read_count();
     benchmark::DoNotOptimize(one_tick(*f, y, &out));
     benchmark::ClobberMemory();
+    const std::uint64_t i1 = counter.read_count();
     const auto t1 = std::chrono::steady_clock::now();
     if (us.size() < us.capacity())
       us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    if (instr.size() < instr.capacity()) instr.push_back(static_cast<double>(i1 - i0));
     if (t < kHashTicks) {
       for (float v : out.prediction.controlled)
         mix(v);
@@ -118,6 +163,10 @@ void BM_Tick(benchmark::State& state, const std::uint8_t* blob_bytes, std::size_
     state.counters["p99_us"] = us[std::min(us.size() - 1, us.size() * 99 / 100)];
     state.counters["max_us"] = us.back();
     state.counters["ticks"] = static_cast<double>(us.size());
+  }
+  if (!instr.empty()) {
+    std::sort(instr.begin(), instr.end());
+    state.counters["instr_p50"] = instr[instr.size() / 2];
   }
   state.counters["members"] = Dims::kMembers;
   state.counters["sizeof_filter_bytes"] = static_cast<double>(sizeof(Filter));
