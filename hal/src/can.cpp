@@ -1,3 +1,4 @@
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 
@@ -62,7 +63,12 @@ std::size_t format_candump(const CanFrame& f, const char* interface, char* out) 
   const std::int64_t us = (f.timestamp_ns % 1000000000) / 1000;
   int n = std::snprintf(out, kCandumpLineMax, "(%lld.%06lld) %s ", static_cast<long long>(s),
                         static_cast<long long>(us), interface);
-  if (n < 0) return 0;
+  // The rest takes at most 27 bytes: an 8-digit id and '#', 16 hex digits, '\n' and the NUL.
+  constexpr int kRest = 27;
+  if (n < 0 || n > static_cast<int>(kCandumpLineMax) - kRest) {
+    out[0] = '\0';
+    return 0;  // an interface name too long for the line
+  }
   auto pos = static_cast<std::size_t>(n);
   const bool extended = (f.flags & (CanFrame::kExtended | CanFrame::kError)) != 0;
   const std::uint32_t id = (f.flags & CanFrame::kError) != 0 ? (f.id | kErrFlag) : f.id;
@@ -71,6 +77,7 @@ std::size_t format_candump(const CanFrame& f, const char* interface, char* out) 
   pos += static_cast<std::size_t>(n);
   if ((f.flags & CanFrame::kRemote) != 0) {
     out[pos++] = 'R';
+    if (f.dlc > 0 && f.dlc <= 8) out[pos++] = static_cast<char>('0' + f.dlc);  // a remote's DLC
   } else {
     static const char kHex[] = "0123456789ABCDEF";
     for (int i = 0; i < f.dlc && i < 8; ++i) {
@@ -90,9 +97,11 @@ bool parse_candump(const char* line, CanFrame* f, char* interface, std::size_t i
   ++p;
   std::int64_t sec = 0, frac = 0;
   int digits = 0, frac_digits = 0;
-  for (; *p >= '0' && *p <= '9' && digits < 12; ++p, ++digits)
+  // Seconds that fit the nanosecond timestamp (int64: up to 9,223,372,035 s, the year 2262).
+  constexpr std::int64_t kMaxSeconds = INT64_MAX / 1000000000 - 1;
+  for (; *p >= '0' && *p <= '9' && digits < 11; ++p, ++digits)
     sec = sec * 10 + (*p - '0');
-  if (digits == 0 || *p != '.') return false;
+  if (digits == 0 || *p != '.' || sec > kMaxSeconds) return false;
   ++p;
   for (; *p >= '0' && *p <= '9' && frac_digits < 9; ++p, ++frac_digits)
     frac = frac * 10 + (*p - '0');

@@ -45,7 +45,7 @@ SendStatus ReplayPort::send(const CanFrame& f) {
     stamped.timestamp_ns = clock_->now_ns();
     char line[kCandumpLineMax];
     const std::size_t n = format_candump(stamped, interface_.c_str(), line);
-    if (std::fwrite(line, 1, n, out_) != n) ++counters_.send_failures;
+    if (n == 0 || std::fwrite(line, 1, n, out_) != n) ++counters_.send_failures;  // 0: no line
   }
   return SendStatus::kSent;
 }

@@ -65,11 +65,31 @@ TEST(Candump, MalformedLinesAreRefused) {
       "(1.) vcan0 123#00",
       "(1.5)vcan0 123#00",
       "(1.5) vcan0 123",
+      // Found by fuzz.candump_line: seconds past the int64 nanosecond timestamp (year 2262).
+      "(171800002010.3456) vcan0 123#00",
+      "(9223372036.0) vcan0 123#00",
   };
   for (const char* l : bad) {
     CanFrame f;
     EXPECT_FALSE(parse_candump(l, &f)) << l;
   }
+  CanFrame f;
+  EXPECT_TRUE(parse_candump("(9223372035.999999) vcan0 123#00", &f));
+  EXPECT_EQ(f.timestamp_ns, 9223372035999999000);
+}
+
+// Found by fuzz.candump_line: a remote frame's DLC was lost on the way back out, and the writer
+// wrote past its line for a long interface name.
+TEST(Candump, RemoteFramesKeepTheirDlcAndLongNamesWriteNoLine) {
+  CanFrame f;
+  ASSERT_TRUE(parse_candump("(0.0000) can1 701#R7", &f));
+  EXPECT_EQ(f.dlc, 7);
+  char line[kCandumpLineMax];
+  ASSERT_GT(format_candump(f, "can1", line), 0u);
+  EXPECT_STREQ(line, "(0.000000) can1 701#R7\n");
+  const std::string name(60, 'x');
+  EXPECT_EQ(format_candump(f, name.c_str(), line), 0u);
+  EXPECT_STREQ(line, "");
 }
 
 TEST(ReplayPort, FramesArriveAtTheirTimeAndSentFramesAreLogged) {

@@ -9,7 +9,8 @@
 
 namespace bbip::hal {
 
-// Writes the line (with '\n') into `out` (at least kCandumpLineMax bytes); returns its length.
+// Writes the line (with '\n') into `out` (at least kCandumpLineMax bytes); returns its length,
+// or 0 (and an empty string) when the interface name is too long for the line.
 constexpr std::size_t kCandumpLineMax = 80;
 std::size_t format_candump(const CanFrame& f, const char* interface, char* out);
 
