@@ -208,7 +208,7 @@ V reduce_half_pi(V x, typename Lane<V>::IV& quadrant) {
   using L = Lane<V>;
   using T = typename L::T;
   using C = Constants<T>;
-  const V xin = (x == x) & (x - x == L::splat(T(0))) ? x : L::splat(T(0));
+  const V xin = ((x == x) & (x - x == L::splat(T(0)))) ? x : L::splat(T(0));
   const V k = floor(xin * L::splat(C::kTwoOverPi) + L::splat(T(0.5)));
   const V r =
       ((xin - k * L::splat(C::kPio2Hi)) - k * L::splat(C::kPio2Mid)) - k * L::splat(C::kPio2Lo);
@@ -321,7 +321,7 @@ V log(V x) {
   const V v = ef * L::splat(C::kLn2Hi) + (ef * L::splat(C::kLn2Lo) + log_m);
   const V inf = L::splat(std::numeric_limits<T>::infinity());
   const V nan = L::splat(std::numeric_limits<T>::quiet_NaN());
-  return (x != x) | (x < zero) ? nan : (x == zero ? -inf : (x == inf ? inf : v));
+  return ((x != x) | (x < zero)) ? nan : (x == zero ? -inf : (x == inf ? inf : v));
 }
 
 // IEEE 754 requires the correctly rounded result: the same everywhere.

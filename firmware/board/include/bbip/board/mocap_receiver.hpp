@@ -25,7 +25,7 @@ class MocapReceiver final : public hal::ObservationSource {
   // One mocap frame (decode() said kMocap).
   void on_frame(const CanFrame& f) {
     const int part = static_cast<int>(f.id - id::kMocapFirst);
-    if (part >= parts_) return;
+    if (part < 0 || part >= parts_) return;  // not a part of this sample's layout
     const std::uint16_t seq = mocap_sequence(f);
     if (have_ != 0 && seq != seq_) {
       ++incomplete_;  // a newer sample started before this one was complete
