@@ -14,6 +14,7 @@ PACKAGES=(
   libgmock-dev:arm64
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
   dpkg-dev
+  clang-14 libclang-rt-14-dev
 )
 # The Cortex-M7 preset builds libccd from Debian's source package of it (there is no
 # arm-none-eabi binary package): `apt-get source`, from Debian's archive like the rest.

@@ -1,0 +1,3 @@
+dataset:
+  observed: [a, b]
+  controlled: [c]
