@@ -176,9 +176,11 @@ constexpr StatusText kStatusText[] = {
      "measurement noise R is not symmetric positive definite, or process noise Q not "
      "symmetric positive semidefinite"},
     {"workspace_too_small", "verifier workspace too small for this model"},
+    {"non_zero_padding",
+     "a byte between the sections (alignment padding, covered by no CRC) is not zero"},
 };
 static_assert(sizeof kStatusText / sizeof kStatusText[0] ==
-                  static_cast<std::size_t>(Status::kWorkspaceTooSmall) + 1,
+                  static_cast<std::size_t>(Status::kNonZeroPadding) + 1,
               "one text per status");
 
 const StatusText* text_of(Status s) {
@@ -267,6 +269,38 @@ Status check_header(const std::uint8_t* data, std::size_t size, const Dims& d, T
   return Status::kOk;
 }
 
+// Every byte that no CRC covers, outside the header, the table and every section (the alignment
+// padding), is zero: so a flipped bit anywhere in a blob is found. The covered spans are disjoint
+// (check_sections); after the end of each, up to the start of the next (or the blob's end), every
+// byte must be 0. At most kMaxSections + 2 spans, each compared with every other.
+Status check_padding(const Table& t, Diagnostic* diag) {
+  auto next_start = [&t](std::uint32_t from) {
+    std::uint32_t next = t.total;
+    if (t.offset >= from && t.offset < next) next = t.offset;
+    for (std::uint32_t j = 0; j < t.count; ++j) {
+      const Entry f = t.at(j);
+      if (f.size > 0 && f.offset >= from && f.offset < next) next = f.offset;
+    }
+    return next;
+  };
+  auto zeros = [&t](std::uint32_t from, std::uint32_t to) {
+    for (std::uint32_t b = from; b < to; ++b) {
+      if (t.data[b] != 0) return false;
+    }
+    return true;
+  };
+  if (!zeros(kHeaderSize, next_start(kHeaderSize)) || !zeros(t.end, next_start(t.end))) {
+    return fail(Status::kNonZeroPadding, diag);
+  }
+  for (std::uint32_t i = 0; i < t.count; ++i) {
+    const Entry e = t.at(i);
+    if (e.size == 0) continue;
+    const std::uint32_t end = e.offset + e.size;
+    if (!zeros(end, next_start(end))) return fail(Status::kNonZeroPadding, diag, e.tag, e.index);
+  }
+  return Status::kOk;
+}
+
 // Structure of every section: bounds, alignment, size vs shape, overlap, duplicates, CRC.
 Status check_sections(const Table& t, Diagnostic* diag) {
   for (std::uint32_t i = 0; i < t.count; ++i) {
@@ -311,7 +345,7 @@ Status check_sections(const Table& t, Diagnostic* diag) {
       return fail(Status::kSectionCrcMismatch, diag, e.tag, e.index);
     }
   }
-  return Status::kOk;
+  return check_padding(t, diag);
 }
 
 // The sections this version needs, each once (the ensembles once per class).

@@ -2,8 +2,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <limits>
+#include <string>
 
 #include "bbip/blob/format.hpp"
 #include "bbip/blob/verify.hpp"
@@ -60,6 +65,11 @@ b::Status check(const Bytes& bytes, const b::Expected* expected = nullptr,
   std::vector<float> ws(ws_floats);
   b::ModelView v;
   return b::verify(bytes.data(), bytes.size(), expected, ws.data(), ws.size(), &v, diag);
+}
+
+Bytes read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return Bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
 std::uint32_t get32(const Bytes& bytes, std::size_t at) {
@@ -441,21 +451,64 @@ TEST(Blob, EveryStatusHasANameAndMessage) {
   }
 }
 
-TEST(Blob, RandomCorruptionNeverVerifies) {
-  // Any single flipped bit is caught (CRCs cover every byte but padding).
+TEST(Blob, EveryFlippedBitAndEveryTruncationIsRefused) {
+  // The CRCs cover the header, the table and every payload, and the padding between them must be
+  // zero (non_zero_padding): every single flipped bit anywhere is caught, and so is every cut.
   const Bytes good = small_model().to_blob();
-  std::uint32_t covered = 0;
+  ASSERT_EQ(check(good), b::Status::kOk);
+  std::size_t padding = 0;
   for (std::size_t i = 0; i < good.size(); ++i) {
-    Bytes bad = good;
-    bad[i] ^= 0x01;
-    if (check(bad) != b::Status::kOk) ++covered;
+    for (int bit = 0; bit < 8; ++bit) {
+      Bytes bad = good;
+      bad[i] ^= static_cast<std::uint8_t>(1u << bit);
+      const b::Status s = check(bad);
+      EXPECT_NE(s, b::Status::kOk) << "byte " << i << " bit " << bit;
+      if (s == b::Status::kNonZeroPadding) ++padding;
+    }
   }
-  // Padding bytes between sections are not covered by any CRC (and are never read).
-  std::size_t payload = 64 + get32(good, b::hdr::kSectionCount) * 32;
+  EXPECT_GT(padding, 0u) << "the model has padding, and a flip there is what the check is for";
+  for (std::size_t n = 0; n < good.size(); ++n) {
+    const Bytes cut(good.begin(), good.begin() + static_cast<std::ptrdiff_t>(n));
+    EXPECT_NE(check(cut), b::Status::kOk) << "cut to " << n << " bytes";
+  }
+}
+
+// The default blob (446 KB): every truncation, and every bit of every byte that is no section's
+// payload (header, table, padding: where a CRC-32 over the payload does not already catch any
+// single flipped bit by construction) and of every 997th payload byte. BBIP_BLOB_EVERY_BIT=1
+// flips every bit of every byte instead (3.6 M verifications, about an hour here).
+TEST(Blob, DefaultBlobRefusesEveryCutAndFlippedBit) {
+  const Bytes good = read_file(std::string(BBIP_SOURCE_DIR) + "/codegen/models/hug_default.blob");
+  ASSERT_EQ(check(good), b::Status::kOk);
+  std::vector<bool> in_payload(good.size(), false);
   for (std::uint32_t i = 0; i < get32(good, b::hdr::kSectionCount); ++i) {
-    payload += get32(good, 64 + i * 32 + b::sec::kSize);
+    const std::size_t e = get32(good, b::hdr::kTableOffset) + i * 32;
+    const std::uint32_t off = get32(good, e + b::sec::kOffset);
+    for (std::uint32_t k = 0; k < get32(good, e + b::sec::kSize); ++k)
+      in_payload[off + k] = true;
   }
-  EXPECT_EQ(covered, payload);
+  const char* every = std::getenv("BBIP_BLOB_EVERY_BIT");
+  const bool all = every != nullptr && std::string(every) == "1";
+  std::size_t flips = 0, payload_bytes = 0;
+  Bytes bad = good;
+  for (std::size_t i = 0; i < good.size(); ++i) {
+    if (in_payload[i]) ++payload_bytes;
+    if (!all && in_payload[i] && payload_bytes % 997 != 0) continue;
+    for (int bit = 0; bit < 8; ++bit) {
+      bad[i] ^= static_cast<std::uint8_t>(1u << bit);
+      EXPECT_NE(check(bad), b::Status::kOk) << "byte " << i << " bit " << bit;
+      bad[i] = good[i];
+      ++flips;
+    }
+  }
+  std::size_t cuts = 0;
+  std::vector<float> ws(1024);
+  b::ModelView view;
+  for (std::size_t n = 0; n < good.size(); ++n, ++cuts) {  // in place: the first n bytes
+    EXPECT_NE(b::verify(good.data(), n, nullptr, ws.data(), ws.size(), &view), b::Status::kOk) << n;
+  }
+  std::printf("%zu flipped bits and %zu cuts of the %zu-byte default blob refused\n", flips, cuts,
+              good.size());
 }
 
 }  // namespace

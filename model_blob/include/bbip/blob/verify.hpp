@@ -46,6 +46,7 @@ enum class Status : std::uint8_t {
   kPriorsNotNormalised,       // class priors negative or not summing to 1
   kNoiseNotPositiveDefinite,  // R not symmetric positive definite, or Q not symmetric PSD
   kWorkspaceTooSmall,         // the caller's workspace cannot hold the R check
+  kNonZeroPadding,            // a byte outside the header, the table and every section is not 0
 };
 
 const char* status_name(Status s);
