@@ -31,7 +31,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         d.kind == FrameKind::kHeartbeat) {
       if (d.node < 1 || d.node > max_node) __builtin_trap();  // a node the bus does not have
     }
-    float values[bbip::board::MocapReceiver::kMaxObserved];
+    float values[bbip::board::MocapReceiver::kMaxObserved] = {};
     std::uint16_t seq = 0;
     if (mocap.take(values, observed, &seq)) {
       for (int i = 0; i < observed; ++i) {  // metres from int16 tenths of a millimetre, or lost
