@@ -49,7 +49,9 @@ std::string exact_text(double v) {
 
 }  // namespace
 
-Config load_config(const std::filesystem::path& path) {
+namespace {
+
+Config read_config(const std::filesystem::path& path) {
   const std::string file = path.string();
   YAML::Node root;
   try {
@@ -239,6 +241,18 @@ Config load_config(const std::filesystem::path& path) {
                 list.c_str());
   }
   return cfg;
+}
+
+}  // namespace
+
+Config load_config(const std::filesystem::path& path) {
+  // yaml-cpp throws its own exceptions past the parse too: a key or an entry that is a list or a
+  // mapping where a name belongs (found by fuzz.config_yaml). Each is the file's error.
+  try {
+    return read_config(path);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(path.string() + ": " + e.what());
+  }
 }
 
 std::filesystem::path default_config_path() {

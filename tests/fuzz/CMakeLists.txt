@@ -42,3 +42,6 @@ bbip_fuzzer(urdf_robot SOURCES ${_host}/src/urdf_model.cpp LIBS bbip_host_data u
 target_include_directories(fuzz_urdf_robot SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_compile_definitions(fuzz_config_yaml PRIVATE BBIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_definitions(fuzz_urdf_robot PRIVATE BBIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# urdfdom's own leaks on malformed files (lsan_urdfdom.supp says why); bbip's are still found.
+set_tests_properties(fuzz.urdf_robot_corpus fuzz.urdf_robot PROPERTIES
+  ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_urdfdom.supp")

@@ -77,6 +77,21 @@ TEST(Config, NoDatasetSectionShowsTheExpectedForm) {
   }
 }
 
+// Found by fuzz.config_yaml: a key that is a list or a mapping made yaml-cpp throw its own
+// exception past the parse, not a ConfigError naming the file.
+TEST(Config, AKeyThatIsNotANameIsTheFilesError) {
+  const bbip::test::ScratchDir dir("config_key");
+  for (const char* yaml : {"[a, b]: 1\n", "dataset:\n  {x: 1}: [a]\n",
+                           "dataset: {observed: [a, [b]], controlled: [c]}\n"}) {
+    try {
+      load_config(write(dir, yaml));
+      ADD_FAILURE() << "accepted: " << yaml;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("c.yaml"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Config, UnitsAreRead) {
   const bbip::test::ScratchDir dir("config_units");
   const Config cfg = load_config(
