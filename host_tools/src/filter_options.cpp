@@ -54,6 +54,11 @@ void add_filter_options(CLI::App& cmd, fw::ControllerConfig& config) {
                  "an observed value beyond +-this (m) is rejected as implausible")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  cmd.add_option("--max-marker-speed", config.input.max_marker_speed,
+                 "an observed value that moved faster than this (m/s) since the last one used is "
+                 "rejected as implausible (0 = no speed check)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
 }
 
 }  // namespace bbip::host

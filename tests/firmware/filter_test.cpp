@@ -169,6 +169,68 @@ TEST(Runtime, BadObservationsAreRejectedAndNeverReachTheState) {
   }
 }
 
+// A marker that moved faster than a hand can (a swap, a glitch) is rejected like a value out of
+// range (input_check.hpp).
+TEST(Runtime, AMarkerFasterThanAHandIsRejectedUntilAHandCouldBeThere) {
+  float y0[Dims::kObserved];
+  for (int k = 0; k < Dims::kObserved; ++k)
+    y0[k] = static_cast<float>(demo().observed(0, k));
+  float jumped[Dims::kObserved];
+  std::memcpy(jumped, y0, sizeof y0);
+  jumped[4] += 1.0f;  // the left wrist 1 m away from one frame to the next
+  // A glitch of one frame: refused, exactly a predict-only tick, and the next frame is used.
+  {
+    auto a = make<Filter>();
+    auto b = make<Filter>();
+    Filter::Output oa, ob;
+    ASSERT_EQ(a->tick(y0, &oa), TickStatus::kUpdated);
+    ASSERT_EQ(b->tick(y0, &ob), TickStatus::kUpdated);
+    EXPECT_FALSE(a->usable(jumped));
+    EXPECT_EQ(a->tick(jumped, &oa), TickStatus::kRejectedImplausible);
+    EXPECT_EQ(b->tick(nullptr, &ob), TickStatus::kPredictOnly);
+    EXPECT_EQ(std::memcmp(&oa, &ob, sizeof oa), 0);
+    EXPECT_EQ(a->tick(y0, &oa), TickStatus::kUpdated);
+    EXPECT_EQ(a->counters().rejected_implausible, 1u);
+  }
+  // The jump stays: not a hand that got there (10 m/s at 120 Hz allows 1/12 m per tick since the
+  // last used frame), but a marker elsewhere. The frames that go on from it are refused with it
+  // for reacquire_s (1 s, 120 ticks): the 120th is taken. A frame back where the marker was is
+  // taken at once.
+  {
+    auto f = make<Filter>();
+    Filter::Output o;
+    ASSERT_EQ(f->tick(y0, &o), TickStatus::kUpdated);
+    int refused = 0;
+    while (f->tick(jumped, &o) == TickStatus::kRejectedImplausible && refused < 1000)
+      ++refused;
+    EXPECT_EQ(refused, 119);
+    auto g = make<Filter>();
+    ASSERT_EQ(g->tick(y0, &o), TickStatus::kUpdated);
+    for (int k = 0; k < 50; ++k)
+      ASSERT_EQ(g->tick(jumped, &o), TickStatus::kRejectedImplausible);
+    EXPECT_EQ(g->tick(y0, &o), TickStatus::kUpdated);
+    // A dropout is time a hand could move in: after 12 ticks without data the jump is taken.
+    auto h = make<Filter>();
+    ASSERT_EQ(h->tick(y0, &o), TickStatus::kUpdated);
+    for (int k = 0; k < 11; ++k)
+      ASSERT_EQ(h->tick(nullptr, &o), TickStatus::kPredictOnly);
+    EXPECT_EQ(h->tick(jumped, &o), TickStatus::kUpdated);
+  }
+  // After a reset (a new hug) there is no earlier frame to judge by; 0 turns the check off.
+  {
+    auto f = make<Filter>();
+    Filter::Output o;
+    ASSERT_EQ(f->tick(y0, &o), TickStatus::kUpdated);
+    f->reset();
+    EXPECT_EQ(f->tick(jumped, &o), TickStatus::kUpdated);
+    bbip::fw::ControllerConfig off;
+    off.input.max_marker_speed = 0.0f;
+    auto g = make<Filter>(off);
+    ASSERT_EQ(g->tick(y0, &o), TickStatus::kUpdated);
+    EXPECT_EQ(g->tick(jumped, &o), TickStatus::kUpdated);
+  }
+}
+
 TEST(Runtime, NumericalBlowUpIsDetectedAndReset) {
   // Let absurd values through the plausibility gate: the filter must notice the non-finite
   // numbers, reset to the prior and report it, never output NaN.

@@ -167,8 +167,9 @@ TEST(ReplayOptions, ClassEvidenceNames) {
   CLI::App app3;
   bbip::fw::ControllerConfig limit;
   add_filter_options(app3, limit);
-  ASSERT_NO_THROW(app3.parse("--max-observation 3.5", false));
+  ASSERT_NO_THROW(app3.parse("--max-observation 3.5 --max-marker-speed 4", false));
   EXPECT_EQ(limit.input.max_abs_observation, 3.5f);
+  EXPECT_EQ(limit.input.max_marker_speed, 4.0f);
 }
 
 }  // namespace

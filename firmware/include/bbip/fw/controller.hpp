@@ -63,7 +63,11 @@ class Controller {
     config_ = config;
     counters_ = TickCounters{};
     const blob::Status st = filter_.init(data, size, config.filter);
-    if (st == blob::Status::kOk) gate_.configure(filter_.model(), filter_.model().tick_rate_hz);
+    if (st == blob::Status::kOk) {
+      gate_.configure(filter_.model(), filter_.model().tick_rate_hz);
+      input_.configure(config.input, filter_.shape().observed(),
+                       1.0 / static_cast<double>(filter_.model().tick_rate_hz));
+    }
     return st;
   }
 
@@ -72,19 +76,25 @@ class Controller {
   void reset(const float* q_actual = nullptr) {
     filter_.reset();
     gate_.reset(q_actual);
+    input_.reset();
+  }
+
+  // Whether tick() would take `observation` now (the input check alone; the state unchanged).
+  bool usable(const Scalar* observation) const {
+    return input_.check(observation) == TickStatus::kUpdated;
   }
 
   // One tick at the model's rate. `observation` (observed() values, the model's order) may be
   // null.
   TickStatus tick(const Scalar* observation, Output* out) {
     // 1. Input check.
-    const TickStatus input =
-        check_observation(observation, filter_.shape().observed(), config_.input);
+    const TickStatus input = input_.check(observation);
     const Scalar* usable = input == TickStatus::kUpdated ? observation : nullptr;
     // 2. Filter: an observation that did not pass gives a predict-only tick.
     TickStatus status = filter_.tick(usable, &out->prediction);
     if (status == TickStatus::kNotInitialised) return status;
     if (status == TickStatus::kPredictOnly) status = input;
+    input_.end_tick(observation, input, status == TickStatus::kUpdated);
     // 3. Safety gate: the command from the prediction (the keep-out from a usable observation).
     (void)gate_.step(out->prediction.controlled.data(), usable, &out->gate);
     // 4. Output: the status and counters go out with the command.
@@ -102,6 +112,7 @@ class Controller {
   TickStatus tick_hold(const float* rest, Output* out) {
     TickStatus status = filter_.tick(nullptr, &out->prediction);
     if (status == TickStatus::kNotInitialised) return status;
+    input_.end_tick(nullptr, TickStatus::kPredictOnly, false);
     (void)gate_.step(rest, static_cast<const Scalar*>(nullptr), &out->gate);
     count(status);
     return status;
@@ -128,6 +139,7 @@ class Controller {
 
   Filter filter_;
   Gate gate_;
+  InputCheck<Scalar, Shape::kMaxObserved> input_;
   ControllerConfig config_{};
   TickCounters counters_{};
 };
