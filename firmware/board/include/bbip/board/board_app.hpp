@@ -222,6 +222,7 @@ class BoardApp {
     if (s != state_) logf("state %s -> %s", app_state_name(state_), app_state_name(s));
     state_ = s;
     since_ns_ = now_;
+    if (s == AppState::kReady) mocap_.rearm();  // the next person's samples: any sequence
     if (s == AppState::kWaitingForDrives) {
       startup_ = Startup::kReset;
       step_since_ns_ = now_;
@@ -475,7 +476,10 @@ class BoardApp {
       case AppState::kReady: {
         all_controlwords(controlword::kEnableOperation);  // targets stay where they are
         std::uint16_t seq = 0;
-        if (mocap_.take(obs_, observed_, &seq) && usable(obs_)) {
+        // A hug starts from a reset: no earlier sample to judge this one's speed by.
+        if (mocap_.take(obs_, observed_, &seq) &&
+            fw::check_observation(obs_, observed_, ctrl_->config().input) ==
+                fw::TickStatus::kUpdated) {
           float q[kMaxDrives];
           actual_positions(q);
           ctrl_->reset(q);
@@ -559,11 +563,9 @@ class BoardApp {
     }
   }
 
-  // Whether the controller's input check takes this sample. Only such a sample counts as the
+  // Whether the controller's input check takes this sample now. Only such a sample counts as the
   // person seen: a stream of lost or implausible markers runs into the mocap timeout.
-  bool usable(const float* y) const {
-    return fw::check_observation(y, observed_, ctrl_->config().input) == fw::TickStatus::kUpdated;
-  }
+  bool usable(const float* y) const { return ctrl_->usable(y); }
 
   // One controller tick on a new sample (or none).
   void follow(const float* observation, std::uint16_t seq) {

@@ -1,6 +1,11 @@
 // The mocap bridge's frames assembled into samples (protocol.hpp: part k of a sequence carries
 // observed DoFs 3k..3k+2): a sample is complete when every part of one sequence number has
-// arrived, and is given out once. Fixed storage, no heap.
+// arrived, and is given out once. A complete sample is taken only when its sequence number is
+// newer than the last one taken (modulo 2^16, the nearer way round): a duplicate, a late one or
+// one with a spoofed older number is dropped and counted as stale. kResync stale samples in a row
+// that follow one another (each the one before + 1) are the bridge counting afresh (a restart,
+// or the numbers a spoofed sample jumped ahead of): the third is taken, and the count goes on
+// from it. rearm() forgets the last number (a new interaction). Fixed storage, no heap.
 #pragma once
 
 #include <cstdint>
@@ -20,6 +25,13 @@ class MocapReceiver final : public hal::ObservationSource {
     all_ = parts_ >= 32 ? 0xFFFFFFFFu : ((1u << parts_) - 1u);
     have_ = 0;
     fresh_ = false;
+    rearm();
+  }
+
+  // The next complete sample is taken whatever its sequence number.
+  void rearm() {
+    taken_any_ = false;
+    stale_run_ = 0;
   }
 
   // One mocap frame (decode() said kMocap).
@@ -38,13 +50,14 @@ class MocapReceiver final : public hal::ObservationSource {
       if (i < observed_) building_[i] = mocap_value(f, k);
     }
     if (have_ == all_) {
+      have_ = 0;
+      if (!in_order(seq_)) return;
       for (int i = 0; i < observed_; ++i)
         latest_[i] = building_[i];
       latest_seq_ = seq_;
       if (fresh_) ++overwritten_;  // the last complete one was never used
       fresh_ = true;
       ++complete_;
-      have_ = 0;
     }
   }
 
@@ -60,15 +73,42 @@ class MocapReceiver final : public hal::ObservationSource {
   std::uint32_t complete() const { return complete_; }
   std::uint32_t incomplete() const { return incomplete_; }
   std::uint32_t overwritten() const { return overwritten_; }
+  std::uint32_t stale() const { return stale_; }
+  std::uint32_t resyncs() const { return resyncs_; }
+
+  static constexpr int kResync = 3;
 
  private:
+  // Whether the complete sample `seq` is taken; counts it stale or a resync otherwise.
+  bool in_order(std::uint16_t seq) {
+    const auto ahead = static_cast<std::int16_t>(static_cast<std::uint16_t>(seq - last_taken_));
+    if (!taken_any_ || ahead > 0) {
+      taken_any_ = true;
+      last_taken_ = seq;
+      stale_run_ = 0;
+      return true;
+    }
+    const bool follows = stale_run_ > 0 && seq == static_cast<std::uint16_t>(stale_last_ + 1u);
+    stale_run_ = follows ? stale_run_ + 1 : 1;
+    stale_last_ = seq;
+    if (stale_run_ < kResync) {
+      ++stale_;
+      return false;
+    }
+    ++resyncs_;
+    last_taken_ = seq;
+    stale_run_ = 0;
+    return true;
+  }
+
   int observed_ = 0, parts_ = 0;
   std::uint32_t all_ = 0, have_ = 0;
-  std::uint16_t seq_ = 0, latest_seq_ = 0;
-  bool fresh_ = false;
+  std::uint16_t seq_ = 0, latest_seq_ = 0, last_taken_ = 0, stale_last_ = 0;
+  int stale_run_ = 0;
+  bool fresh_ = false, taken_any_ = false;
   float building_[kMaxObserved] = {};
   float latest_[kMaxObserved] = {};
-  std::uint32_t complete_ = 0, incomplete_ = 0, overwritten_ = 0;
+  std::uint32_t complete_ = 0, incomplete_ = 0, overwritten_ = 0, stale_ = 0, resyncs_ = 0;
 };
 
 }  // namespace bbip::board
