@@ -119,7 +119,13 @@ function(bbip_add_gtest name)
   target_compile_definitions(${name} PRIVATE
     BBIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     BBIP_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
-  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+  # The labels are set on the discovered tests by a file ctest reads after them:
+  # gtest_discover_tests' PROPERTIES would split a list of several labels.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake"
+    "if(${name}_TESTS)\n  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${T_LABELS}\")\nendif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
+    "${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake")
 endfunction()
 
 bbip_add_gtest(kinematics_test LABELS kinematics SOURCES firmware/kinematics_test.cpp)
@@ -131,11 +137,17 @@ bbip_add_gtest(collision_test LABELS safety SOURCES firmware/collision_test.cpp 
 # prediction in the torso or the head, the verifier).
 bbip_add_gtest(safety_gate_test LABELS safety SOURCES firmware/safety_gate_test.cpp
   LIBS bbip_replay bbip_model_hug_default)
+# Issue 25: faults in the observations of whole hugs, through the controller tick.
+bbip_add_gtest(fault_injection_test LABELS robustness SOURCES firmware/fault_injection_test.cpp
+  LIBS bbip_model_hug_default)
 target_include_directories(kinematics_test SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(kinematics_test PRIVATE ${orocos_kdl_LIBRARIES})
 # Issue 22 (the board application): the state machine on an in-process bus with the drive
 # simulator's drives; the real kernel's SocketCAN in tests/can/ below.
 bbip_add_gtest(board_test LABELS can SOURCES firmware/board_test.cpp
+  LIBS bbip_board bbip_bus_tools bbip_replay bbip_firmware_default bbip_hal_host)
+# Issue 25: faults in the mocap stream through the board (dropouts, order, spoofed numbers).
+bbip_add_gtest(board_faults_test LABELS can robustness SOURCES firmware/board_faults_test.cpp
   LIBS bbip_board bbip_bus_tools bbip_replay bbip_firmware_default bbip_hal_host)
 # Issue 23: its schedule on the simulated clock (overruns, missed deadlines, the 120 Hz grid).
 bbip_add_gtest(timing_test LABELS timing SOURCES firmware/timing_test.cpp

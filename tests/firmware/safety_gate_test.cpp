@@ -20,6 +20,7 @@
 #include "bbip/host/synth.hpp"
 #include "bbip/host/urdf_model.hpp"
 #include "bbip/model/hug_default/model_dims.hpp"
+#include "gate_watch.hpp"
 
 namespace {
 
@@ -35,77 +36,23 @@ constexpr int kO = m::Dims::kObserved;
 constexpr int kTorso = 1;
 constexpr int kLeftFirst = 3, kLeftLast = 12;
 
-bbip::blob::ModelView default_view() {
+const std::vector<std::uint8_t>& default_bytes() {
   static const std::vector<std::uint8_t> bytes(m::kBlob, m::kBlob + m::kBlobSize);
-  bbip::blob::ModelView v;
-  EXPECT_EQ(bbip::blob::verify_bytes(bytes, &v), bbip::blob::Status::kOk);
-  return v;
+  return bytes;
 }
-
+bbip::blob::ModelView default_view() {
+  return bbip::test::view_of(default_bytes());
+}
 std::unique_ptr<Gate> make_gate() {
-  auto g = std::make_unique<Gate>();
-  const auto v = default_view();
-  g->configure(v, v.tick_rate_hz);
-  return g;
+  return bbip::test::make_gate<Shape>(default_bytes());
 }
 
-struct Limits {
-  double lower[kJ], upper[kJ], vmax[kJ], amax[kJ];
-};
+using Limits = bbip::test::Limits<Shape>;
 Limits limits() {
-  const auto v = default_view();
-  Limits l{};
-  for (int j = 0; j < kJ; ++j) {
-    const auto r = static_cast<std::uint32_t>(j);
-    l.lower[j] = v.robot_joints(r, s::kJointLower);
-    l.upper[j] = v.robot_joints(r, s::kJointUpper);
-    l.vmax[j] = v.robot_joints(r, s::kJointVelocity);
-    l.amax[j] = v.robot_joints(r, s::kJointAcceleration);
-  }
-  return l;
+  return bbip::test::limits<Shape>(default_view());
 }
-
-// Per tick: positions within the limits, |velocity| within its limit, the velocity's change
-// within the acceleration limit (all to 1e-9 relative), commands and velocities consistent.
-class LimitWatch {
- public:
-  explicit LimitWatch(double dt) : dt_(dt), l_(limits()) {}
-  void see(const bbip::fw::GateOutput<Shape>& o, int tick) {
-    for (int j = 0; j < kJ; ++j) {
-      const auto u = static_cast<std::size_t>(j);
-      const double q = o.command[u], v = o.velocity[u];
-      EXPECT_GE(q, l_.lower[j]) << "tick " << tick << " joint " << j;
-      EXPECT_LE(q, l_.upper[j]) << "tick " << tick << " joint " << j;
-      worst_speed_ = std::max(worst_speed_, std::abs(v) / l_.vmax[j]);
-      if (have_) {
-        const double a = std::abs(v - v_[j]) / dt_ / l_.amax[j];
-        if (a > worst_acc_) {
-          worst_acc_ = a;
-          worst_at_ = tick;
-          worst_joint_ = j;
-        }
-      }
-      v_[j] = v;
-    }
-    have_ = true;
-  }
-  double worst_speed() const { return worst_speed_; }  // as a fraction of the limit
-  double worst_acceleration() const { return worst_acc_; }
-  std::string where() const {
-    return "tick " + std::to_string(worst_at_) + " joint " + std::to_string(worst_joint_);
-  }
-
- private:
-  double dt_;
-  Limits l_;
-  bool have_ = false;
-  double v_[kJ] = {};
-  double worst_speed_ = 0, worst_acc_ = 0;
-  int worst_at_ = -1, worst_joint_ = -1;
-};
-
-// The velocities go out as floats: a limit holds to float rounding.
-constexpr double kFloatTolerance = 1e-5;
+using LimitWatch = bbip::test::LimitWatch<Shape>;
+using bbip::test::kFloatTolerance;
 
 TEST(SafetyGate, TheDefaultModelCarriesTheSafetyModel) {
   const auto v = default_view();
@@ -190,7 +137,7 @@ TEST(SafetyGate, DemonstratedHugsPassTheChecks) {
 TEST(SafetyGate, LimitsHoldWhateverThePredictionDoes) {
   auto gate = make_gate();
   const Limits l = limits();
-  LimitWatch watch(1.0 / 120.0);
+  LimitWatch watch(limits(), 1.0 / 120.0);
   std::mt19937_64 rng(2121);
   std::normal_distribution<double> noise(0.0, 0.02);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -244,7 +191,7 @@ TEST(SafetyGate, AStepIsApproachedSmoothly) {
   for (int j = 0; j < kJ; ++j)
     pred[j] = start[j];
   pred[0] = start[0] + 1.0f;  // left_s0 by 1 rad
-  LimitWatch watch(dt);
+  LimitWatch watch(limits(), dt);
   int arrived = -1;
   double overshoot = 0;
   for (int k = 0; k < 240; ++k) {
@@ -306,7 +253,7 @@ TEST(SafetyGate, APredictionPushedIntoTheTorsoIsStopped) {
   auto gate = make_gate();
   const BadCase c = left_arm_into_the_torso(*gate);
   gate->reset(c.safe);
-  LimitWatch watch(1.0 / 120.0);
+  LimitWatch watch(limits(), 1.0 / 120.0);
   int braking = 0, held = 0, first_stop = -1;
   bbip::fw::PairReport pair{};
   for (int k = 0; k < 480; ++k) {
@@ -453,7 +400,7 @@ TEST(SafetyGate, TheControllerTickSendsTheGatedCommand) {
       bbip::host::read_csv(BBIP_SOURCE_DIR "/tests/golden/left_high_to_right_high_s01_d01.csv");
   auto c = std::make_unique<Controller>();
   ASSERT_EQ(c->init(m::kBlob, m::kBlobSize, {}), bbip::blob::Status::kOk);
-  LimitWatch watch(1.0 / 120.0);
+  LimitWatch watch(limits(), 1.0 / 120.0);
   std::vector<int> cols;
   cols.reserve(m::Dims::kObservedNames.size());
   for (const char* n : m::Dims::kObservedNames)
