@@ -37,7 +37,7 @@ TEST(BoardFaults, DropoutsHoldOnlyPastTheMocapTimeoutAndResume) {
       rig.tick();
       if (held_from < 0 && rig.app.state() == AppState::kHold) held_from = k + 1;
     }
-    const auto u = static_cast<std::size_t>(60 + gap);
+    const std::size_t u = 60 + static_cast<std::size_t>(gap);
     rig.send_sample(samples[u].data(), static_cast<std::uint16_t>(u));
     rig.tick();
     EXPECT_EQ(held_from, gap >= 31 ? 31 : -1) << "gap " << gap;

@@ -130,7 +130,8 @@ std::vector<Fault> faults() {
             }});
   v.push_back(Fault{"every frame twice, 0.5 s", 60,
                     [](const Hug& h, int k, int start, std::array<float, kO>& b) {
-                      b = h.y[static_cast<std::size_t>(start + (k - start) / 2)];
+                      const int i = start + (k - start) / 2;
+                      b = h.y[static_cast<std::size_t>(i)];
                       return b.data();
                     }});
   v.push_back(Fault{"pairs of frames swapped, 0.5 s", 60,
@@ -183,7 +184,8 @@ HugRun run(const Hug& h, const Fault* f, int start) {
     Ctrl::Output o;
     const TickStatus st = ctrl->tick(y, &o);
     r.updates += st == TickStatus::kUpdated ? 1 : 0;
-    r.rejected += (st == TickStatus::kRejectedNonFinite || st == TickStatus::kRejectedImplausible);
+    r.rejected +=
+        st == TickStatus::kRejectedNonFinite || st == TickStatus::kRejectedImplausible ? 1 : 0;
     bool finite = std::isfinite(o.prediction.phase);
     double e = 0;
     double q[kJ];

@@ -93,7 +93,7 @@ class LimitWatch {
   }
 
  private:
-  double dt_;
+  double dt_ = 0;
   Limits<Shape> l_;
   bool have_ = false;
   double v_[kJ] = {};

@@ -5,6 +5,7 @@
 // rejected observation never reaches the filter, and that tick is predict-only.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 
 #include "bbip/fw/filter_types.hpp"
@@ -59,7 +60,8 @@ class InputCheck {
     step_ = static_cast<Scalar>(static_cast<double>(config.max_marker_speed) * tick_s);
     const double ticks = static_cast<double>(config.reacquire_s) / tick_s;
     reacquire_ticks_ =
-        ticks < 1.0 ? 1u : (ticks > 1e6 ? 1000000u : static_cast<std::uint32_t>(ticks + 0.5));
+        ticks < 1.0 ? 1u
+                    : (ticks > 1e6 ? 1000000u : static_cast<std::uint32_t>(std::lround(ticks)));
     reset();
   }
 
