@@ -219,6 +219,8 @@ endif()
 
 # Trainer and model blob (issue 3).
 bbip_add_gtest(blob_test LABELS blob SOURCES model_blob/blob_test.cpp)
+# Issue 25: the host's file output when a write fails or its writer is killed.
+bbip_add_gtest(file_output_test LABELS blob robustness SOURCES model_blob/file_output_test.cpp)
 bbip_add_gtest(train_test LABELS "train;blob" SOURCES host_tools/train_test.cpp)
 
 set(_model_dir ${CMAKE_CURRENT_BINARY_DIR}/cli_model)

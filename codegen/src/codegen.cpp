@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "bbip/blob/file_output.hpp"
 #include "bbip/blob/verify.hpp"
 #include "bbip/blob/writer.hpp"
 
@@ -168,9 +169,7 @@ void write(const Generated& g, const std::filesystem::path& out_dir) {
         if (old == text) return;
       }
     }
-    std::ofstream out(p, std::ios::binary | std::ios::trunc);
-    out << text;
-    if (!out) throw std::runtime_error("codegen: cannot write " + p.string());
+    blob::write_file_atomically(p, text);
   };
   put(out_dir / "model_dims.hpp", g.dims_header);
   put(out_dir / "model_data.cpp", g.data_source);

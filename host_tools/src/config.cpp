@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "bbip/blob/file_output.hpp"
 #include "bbip/blob/format.hpp"
 
 namespace bbip::host {
@@ -323,12 +324,12 @@ void write_config(const Config& c, const std::filesystem::path& path, const std:
     e << YAML::Key << "process_noise" << YAML::Value << exact_text(b.process_noise) << YAML::EndMap;
   }
   e << YAML::EndMap;
-  std::ofstream f(path, std::ios::trunc);
+  std::ostringstream f;
   std::istringstream lines(comment);
   for (std::string line; std::getline(lines, line);)
     f << "# " << line << "\n";
   f << e.c_str() << "\n";
-  if (!f) throw ConfigError(path.string() + ": cannot write");
+  blob::write_file_atomically(path, f.str());
 }
 
 void check_columns(const Config& config, const CsvTable& table) {

@@ -8,6 +8,8 @@
 #include <sstream>
 #include <string_view>
 
+#include "bbip/blob/file_output.hpp"
+
 namespace bbip::host {
 namespace {
 
@@ -168,10 +170,7 @@ void write_csv(const std::filesystem::path& path, const std::vector<std::string>
     }
     out += '\n';
   }
-  std::ofstream f(path, std::ios::binary | std::ios::trunc);
-  if (!f) throw DataError(path.string(), 0, 0, "cannot create file");
-  f.write(out.data(), static_cast<std::streamsize>(out.size()));
-  if (!f) throw DataError(path.string(), 0, 0, "write failed");
+  blob::write_file_atomically(path, out);
 }
 
 Demo select_columns(const CsvTable& table, const ColumnSpec& spec, const std::string& label) {

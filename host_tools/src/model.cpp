@@ -4,6 +4,7 @@
 #include <iterator>
 #include <stdexcept>
 
+#include "bbip/blob/file_output.hpp"
 #include "bbip/blob/writer.hpp"
 
 namespace bbip::host {
@@ -178,11 +179,8 @@ std::vector<std::uint8_t> read_file_bytes(const std::string& path) {
 }
 
 void write_file_bytes(const std::string& path, const std::vector<std::uint8_t>& bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw std::runtime_error(path + ": cannot create");
-  out.write(reinterpret_cast<const char*>(bytes.data()),
-            static_cast<std::streamsize>(bytes.size()));
-  if (!out) throw std::runtime_error(path + ": write failed");
+  blob::write_file_atomically(
+      path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 }  // namespace bbip::host

@@ -7,8 +7,10 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 
+#include "bbip/blob/file_output.hpp"
 #include "bbip/blob/writer.hpp"
 #include "bbip/fw/shape.hpp"
 #include "bbip/host/model.hpp"
@@ -288,8 +290,7 @@ std::unique_ptr<ReplayEngine> make_replay_engine(const std::vector<std::uint8_t>
 }
 
 void write_replay_csv(const std::string& path, const ReplayEngine& engine, const ReplayResult& r) {
-  std::ofstream out(path, std::ios::trunc);
-  if (!out) throw std::runtime_error(path + ": cannot create");
+  std::ostringstream out;
   out << "t";
   for (const auto& n : engine.controlled_names())
     out << "," << n;
@@ -331,7 +332,7 @@ void write_replay_csv(const std::string& path, const ReplayEngine& engine, const
     }
     out << "\n";
   }
-  if (!out) throw std::runtime_error(path + ": write failed");
+  blob::write_file_atomically(path, out.str());
 }
 
 }  // namespace bbip::host

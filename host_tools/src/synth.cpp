@@ -5,8 +5,10 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 
+#include "bbip/blob/file_output.hpp"
 #include "bbip/fw/collision.hpp"
 #include "bbip/host/dataset.hpp"
 #include "bbip/host/random.hpp"
@@ -620,7 +622,7 @@ SynthResult synthesize(const SynthOptions& o, const RobotDescription& robot) {
     }
   }
   // Ground truth of what was drawn, for documentation and tests (not read by the trainer).
-  std::ofstream truth(o.out / "synth_truth.csv", std::ios::trunc);
+  std::ostringstream truth;
   truth << "file,label,person,duration_s,lag_s,height_m,distance_m,arm_length_m,switch_phase,"
            "glitch,min_arm_clearance_m,max_speed_ratio\n";
   for (const auto& d : res.demos) {
@@ -631,8 +633,7 @@ SynthResult synthesize(const SynthOptions& o, const RobotDescription& robot) {
                   d.min_arm_clearance_m, d.max_speed_ratio);
     truth << line;
   }
-  if (!truth)
-    throw std::runtime_error("synth: cannot write " + (o.out / "synth_truth.csv").string());
+  blob::write_file_atomically(o.out / "synth_truth.csv", truth.str());
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return res;
 }

@@ -12,6 +12,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "bbip/blob/file_output.hpp"
 #include "bbip/fw/basis.hpp"
 #include "bbip/host/random.hpp"
 
@@ -382,10 +383,10 @@ void write_split_manifest(const std::filesystem::path& path, const std::filesyst
     e << YAML::EndMap;
   }
   e << YAML::EndMap << YAML::EndMap;
-  std::ofstream out(path, std::ios::trunc);
-  out << "# bbip train split: validation demos are never trained on (bbip eval reuses this).\n";
-  out << e.c_str() << "\n";
-  if (!out) throw std::runtime_error(path.string() + ": cannot write split manifest");
+  blob::write_file_atomically(
+      path, std::string("# bbip train split: validation demos are never trained on (bbip eval "
+                        "reuses this).\n") +
+                e.c_str() + "\n");
 }
 
 std::map<std::string, ClassSplit> read_split_manifest(const std::filesystem::path& path) {

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "bbip/blob/file_output.hpp"
 #include "bbip/host/model.hpp"
 #include "bbip/host/outliers.hpp"
 #include "bbip/host/random.hpp"
@@ -297,11 +298,12 @@ TuneResult tune_and_write(const Dataset& data, const Config& config, TuneOptions
   write_config(tuned_config(config, r), out,
                "bbip tune over " + source + ": " + r.folds + ", " + std::to_string(r.demos) +
                    " demos (docs/tuning.md, \"bbip tune\")\n" + chosen);
-  std::ofstream md(out.string() + ".md", std::ios::trunc);
+  std::ostringstream md;
   md << "# bbip tune over " << source << "\n\n"
      << r.folds << ", " << r.demos << " demos.\n\n"
      << table << "\n"
      << chosen;
+  blob::write_file_atomically(out.string() + ".md", md.str());
   std::printf("wrote %s and %s.md in %.0f s\n", out.string().c_str(), out.string().c_str(),
               std::chrono::duration<double>(Clock::now() - t0).count());
   return r;
