@@ -209,6 +209,18 @@ TEST(Runtime, AMarkerFasterThanAHandIsRejectedUntilAHandCouldBeThere) {
     for (int k = 0; k < 50; ++k)
       ASSERT_EQ(g->tick(jumped, &o), TickStatus::kRejectedImplausible);
     EXPECT_EQ(g->tick(y0, &o), TickStatus::kUpdated);
+    // A frame refused for its speed does not capture the marker: 20 cm off once, then two
+    // ticks without data, then the marker where it was. Within three ticks' motion of the refused
+    // frame too, it is nearer to the last used one, and taken.
+    auto near = make<Filter>();
+    float off[Dims::kObserved];
+    std::memcpy(off, y0, sizeof y0);
+    off[4] += 0.2f;
+    ASSERT_EQ(near->tick(y0, &o), TickStatus::kUpdated);
+    ASSERT_EQ(near->tick(off, &o), TickStatus::kRejectedImplausible);
+    ASSERT_EQ(near->tick(nullptr, &o), TickStatus::kPredictOnly);
+    ASSERT_EQ(near->tick(nullptr, &o), TickStatus::kPredictOnly);
+    EXPECT_EQ(near->tick(y0, &o), TickStatus::kUpdated);
     // A dropout is time a hand could move in: after 12 ticks without data the jump is taken.
     auto h = make<Filter>();
     ASSERT_EQ(h->tick(y0, &o), TickStatus::kUpdated);

@@ -46,9 +46,10 @@ TickStatus check_observation(const Scalar* y, int n, const InputCheckConfig& con
 // to the one before: a frozen stream), so a marker that really moved while unseen is taken again
 // once a hand could have got there. A jump that
 // stays (a marker swapped, an offset) is not a hand that got there: the frames that follow on
-// from a frame refused for its speed, each within a tick's motion of the one before, are refused
-// with it, until they have gone on for reacquire_s: then that track is where the marker is. A
-// frame within the allowance that does not follow on from them (the marker back) is taken.
+// from a frame refused for its speed, each within a tick's motion of the one before and nearer to
+// it than to the last used observation, are refused with it, until they have gone on for
+// reacquire_s: then that track is where the marker is. A frame within the allowance that does
+// not follow on from them (the marker back where it was) is taken.
 // After reset() the first observation has no speed to check. Fixed storage: `Capacity` values.
 template <typename Scalar, int Capacity>
 class InputCheck {
@@ -78,8 +79,8 @@ class InputCheck {
     const TickStatus status = check_observation(y, observed_, config_);
     if (status != TickStatus::kUpdated || !have_last_ || config_.max_marker_speed <= 0.0f)
       return status;
-    const bool on_track = track_ > 0 && within(y, track_last_, track_since_ + 1);
-    if (on_track) return track_ + 1 >= reacquire_ticks_ ? status : TickStatus::kRejectedImplausible;
+    if (on_track(y, track_since_ + 1))
+      return track_ + 1 >= reacquire_ticks_ ? status : TickStatus::kRejectedImplausible;
     // ticks_since_ + 1 ticks will have passed when this one is used.
     return within(y, last_, ticks_since_ + 1) ? status : TickStatus::kRejectedImplausible;
   }
@@ -107,8 +108,8 @@ class InputCheck {
         check_observation(y, observed_, config_) != TickStatus::kUpdated)
       return;
     // Refused for its speed: it starts a track of its own, or goes on with the one there is.
-    const bool on_track = track_ > 0 && within(y, track_last_, track_since_);
-    track_ = on_track ? (track_ < kMaxTicks ? track_ + 1 : track_) : 1;
+    const bool follows = on_track(y, track_since_);
+    track_ = follows ? (track_ < kMaxTicks ? track_ + 1 : track_) : 1;
     track_since_ = 0;
     copy(y, track_last_);
   }
@@ -117,6 +118,22 @@ class InputCheck {
   // Beyond this (a day at 120 Hz) every finite jump within max_abs_observation is allowed anyway.
   static constexpr std::uint32_t kMaxTicks = 10368000u;
 
+  // Whether `y` goes on from the track of refused frames (`ticks` since its newest): within that
+  // many ticks' motion of it, and nearer to it than to the last used observation (so the marker
+  // back where it was, or near it, is not taken for the track).
+  bool on_track(const Scalar* y, std::uint32_t ticks) const {
+    return track_ > 0 && within(y, track_last_, ticks) &&
+           distance(y, track_last_) < distance(y, last_);
+  }
+  // The largest coordinate difference.
+  Scalar distance(const Scalar* a, const Scalar* b) const {
+    Scalar d = Scalar(0);
+    for (int i = 0; i < observed_; ++i) {
+      const Scalar e = a[i] > b[i] ? a[i] - b[i] : b[i] - a[i];
+      d = e > d ? e : d;
+    }
+    return d;
+  }
   // Every coordinate of `y` within `ticks` ticks of motion of `from`.
   bool within(const Scalar* y, const Scalar* from, std::uint32_t ticks) const {
     const Scalar allowed = step_ * static_cast<Scalar>(ticks);
