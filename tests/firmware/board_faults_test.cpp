@@ -83,6 +83,35 @@ TEST(BoardFaults, MocapSamplesOutOfOrderAreDroppedAndARestartResyncs) {
   EXPECT_EQ(rx.resyncs(), 1u);
 }
 
+// Two senders' samples with their frames interleaved (or a bridge's frames reordered): both
+// assemble; a third sample drops the one that started first.
+TEST(BoardFaults, InterleavedSamplesBothAssemble) {
+  board::MocapReceiver rx;
+  rx.configure(9);
+  const float a[9] = {0.1f, 0.2f, 0.3f, 0.4f, 0.5f, 0.6f, 0.7f, 0.8f, 0.9f};
+  const float b[9] = {0.9f, 0.8f, 0.7f, 0.6f, 0.5f, 0.4f, 0.3f, 0.2f, 0.1f};
+  float got[9];
+  std::uint16_t seq = 0;
+  for (int p = 0; p < 3; ++p) {
+    rx.on_frame(board::mocap_part(10, p, a, 9));
+    rx.on_frame(board::mocap_part(11, p, b, 9));
+  }
+  EXPECT_EQ(rx.complete(), 2u);
+  EXPECT_EQ(rx.incomplete(), 0u);
+  EXPECT_EQ(rx.overwritten(), 1u);  // 10, complete first, was never taken
+  ASSERT_TRUE(rx.take(got, 9, &seq));
+  EXPECT_EQ(seq, 11);
+  EXPECT_NEAR(got[0], 0.9f, 1e-4f);
+  // Three at once: 20's first part, 21's, 22's: 20 is dropped, 21 and 22 complete.
+  for (int p = 0; p < 3; ++p)
+    for (std::uint16_t s : {std::uint16_t{20}, std::uint16_t{21}, std::uint16_t{22}})
+      if (p == 0 || s != 20) rx.on_frame(board::mocap_part(s, p, a, 9));
+  EXPECT_EQ(rx.incomplete(), 1u);
+  EXPECT_EQ(rx.complete(), 4u);
+  ASSERT_TRUE(rx.take(got, 9, &seq));
+  EXPECT_EQ(seq, 22);
+}
+
 // A spoofed sample numbered far ahead of the bridge's: taken once (a CAN bus has no sender
 // authentication), then the real stream is back after kResync samples, and the hug goes on.
 TEST(BoardFaults, ASpoofedSequenceCostsAFewSamplesNotTheHug) {

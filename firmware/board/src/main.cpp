@@ -185,5 +185,14 @@ int main(int argc, char** argv) {
                static_cast<double>(c.tick_ns_max) / 1e6, static_cast<double>(app.period_ns()) / 1e6,
                bbip::hal::bus_state_name(port.bus_state()), b.sent, b.received, b.back_pressure,
                c.back_pressure_ticks, b.send_failures, b.error_frames, b.rx_dropped);
+  const bbip::board::MocapReceiver& m = app.mocap();
+  const bbip::fw::TickCounters& t = ctrl.counters();
+  std::fprintf(stderr,
+               "bbip-firmware: mocap: %u samples complete, %u incomplete, %u never used, %u "
+               "stale (out of order), %u resyncs; %u refused by the input check (%u non-finite, "
+               "%u implausible)\n",
+               m.complete(), m.incomplete(), m.overwritten(), m.stale(), m.resyncs(),
+               t.rejected_non_finite + t.rejected_implausible, t.rejected_non_finite,
+               t.rejected_implausible);
   return 0;
 }
