@@ -24,10 +24,12 @@ gtest_discover_tests(detmath_test PROPERTIES LABELS kinematics DISCOVERY_TIMEOUT
 # The no-heap proof replaces malloc and operator new; sanitizers bring their own allocator, so it
 # runs in the plain presets (release, debug), which is what ships.
 if(NOT BBIP_SANITIZE)
-  add_executable(alloc_test firmware/alloc_test.cpp)
+  add_executable(alloc_test firmware/alloc_test.cpp firmware/counting_allocator.cpp)
   target_link_libraries(alloc_test PRIVATE bbip_firmware bbip_model_hug_default bbip_warnings GTest::gtest_main ${CMAKE_DL_LIBS})
   # operator delete frees what our operator new took from the real malloc: not a mismatch.
   target_compile_options(alloc_test PRIVATE -Wno-mismatched-new-delete)
+  set_source_files_properties(firmware/counting_allocator.cpp PROPERTIES
+    COMPILE_OPTIONS -Wno-mismatched-new-delete)
   gtest_discover_tests(alloc_test PROPERTIES LABELS runtime DISCOVERY_TIMEOUT 60)
 endif()
 
@@ -137,6 +139,13 @@ bbip_add_gtest(collision_test LABELS safety SOURCES firmware/collision_test.cpp 
 # prediction in the torso or the head, the verifier).
 bbip_add_gtest(safety_gate_test LABELS safety SOURCES firmware/safety_gate_test.cpp
   LIBS bbip_replay bbip_model_hug_default)
+# Issue 25: the soak, hug after hug as the board runs them: finite, no allocation (the counting
+# allocator, so not under sanitizers), the same bits every pass, constant work.
+if(NOT BBIP_SANITIZE)
+  bbip_add_gtest(soak_test LABELS robustness
+    SOURCES firmware/soak_test.cpp firmware/counting_allocator.cpp
+    LIBS bbip_model_hug_default ${CMAKE_DL_LIBS})
+endif()
 # Issue 25: faults in the observations of whole hugs, through the controller tick.
 bbip_add_gtest(fault_injection_test LABELS robustness SOURCES firmware/fault_injection_test.cpp
   LIBS bbip_model_hug_default)
@@ -168,12 +177,14 @@ add_test(NAME can.dbc_frames
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(can.dbc_frames PROPERTIES LABELS can)
 if(NOT BBIP_SANITIZE)
-  foreach(scenario hug estop mocap_loss heartbeat back_pressure bus_off watchdog)
+  foreach(scenario hug estop mocap_loss heartbeat back_pressure bus_off watchdog spoof flood)
     add_test(NAME can.bus_${scenario}
       COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/can/run_scenario.sh ${scenario}
               ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/can/${scenario})
     set_tests_properties(can.bus_${scenario} PROPERTIES LABELS can RUN_SERIAL TRUE TIMEOUT 600)
   endforeach()
+  # Issue 25's faults on the kernel: a spoofed mocap sender, a flood of foreign frames.
+  set_tests_properties(can.bus_spoof can.bus_flood PROPERTIES LABELS "can;robustness")
 endif()
 
 # Issue 20 (the learning core on other data): one set of defaults, the config's form and units.

@@ -11,10 +11,6 @@
 // the tick benchmarks also report the median of each tick's retired instructions (instr_p50):
 // the count for the builds that valgrind cannot run (AVX-512).
 #include <benchmark/benchmark.h>
-#include <linux/perf_event.h>
-#include <sys/ioctl.h>
-#include <sys/syscall.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -32,6 +28,7 @@
 #include "bbip/fw/controller.hpp"
 #include "bbip/fw/safety_gate.hpp"
 #include "bbip/model/hug_default/model_dims.hpp"
+#include "instruction_counter.hpp"
 
 namespace {
 
@@ -63,38 +60,6 @@ std::vector<std::uint8_t> blob_copy(const std::uint8_t* blob, std::size_t size) 
   if (corrupt != nullptr && std::string(corrupt) == "1") copy[size / 2] ^= 0xFFu;
   return copy;
 }
-
-// This thread's retired user-space instructions, from the CPU's counter; unavailable (ok() false)
-// where the kernel or the machine does not give it (perf_event_paranoid, a VM without a PMU).
-class InstructionCounter {
- public:
-  InstructionCounter() {
-    perf_event_attr attr{};
-    attr.size = sizeof attr;
-    attr.type = PERF_TYPE_HARDWARE;
-    attr.config = PERF_COUNT_HW_INSTRUCTIONS;
-    attr.exclude_kernel = 1;
-    attr.exclude_hv = 1;
-    fd_ = static_cast<int>(syscall(SYS_perf_event_open, &attr, 0, -1, -1, 0));
-    if (fd_ >= 0 && ioctl(fd_, PERF_EVENT_IOC_ENABLE, 0) != 0) close_fd();
-  }
-  ~InstructionCounter() { close_fd(); }
-  InstructionCounter(const InstructionCounter&) = delete;
-  InstructionCounter& operator=(const InstructionCounter&) = delete;
-  bool ok() const { return fd_ >= 0; }
-  std::uint64_t read_count() const {
-    std::uint64_t n = 0;
-    if (fd_ >= 0 && ::read(fd_, &n, sizeof n) != static_cast<ssize_t>(sizeof n)) n = 0;
-    return n;
-  }
-
- private:
-  void close_fd() {
-    if (fd_ >= 0) ::close(fd_);
-    fd_ = -1;
-  }
-  int fd_ = -1;
-};
 
 // The tick, out of line so that callgrind can count it alone (--toggle-collect='one_tick*',
 // docs/performance.md).
@@ -132,7 +97,7 @@ void BM_Tick(benchmark::State& state, const std::uint8_t* blob_bytes, std::size_
   us.reserve(
       static_cast<std::size_t>(std::max<benchmark::IterationCount>(state.max_iterations, 1 << 16)));
   std::vector<double> instr;  // every tick's retired instructions, where they can be counted
-  const InstructionCounter counter;
+  const bbip::test::InstructionCounter counter;
   if (counter.ok()) instr.reserve(us.capacity());
   for (auto _ : state) {
     y[5] = 0.1f + 0.4f * static_cast<float>(t % 480) / 480.0f;

@@ -75,7 +75,7 @@ def load(log, dbc):
         if m.is_error_frame or err:
             frames.append((m.timestamp, "error", m.arbitration_id & 0x1FFFFFFF, None, bytes(m.data)))
             continue
-        f = db.frame_by_id(canmatrix.ArbitrationId(m.arbitration_id))
+        f = db.frame_by_id(canmatrix.ArbitrationId(m.arbitration_id, extended=m.is_extended_id))
         if f is None or f.size != len(m.data):
             unknown[m.arbitration_id] = unknown.get(m.arbitration_id, 0) + 1
             continue
@@ -399,6 +399,52 @@ def scenario_bus_off(frames, ticks, a):
     check(READY in states, "ready again after the restart")
 
 
+def hugging_throughout(ticks):
+    """One hug, hugging from its start to the last sample used."""
+    starts = [i for i, t in enumerate(ticks) if t["flags"] & FLAG_RESET]
+    check(len(starts) == 1, f"one hug started ({len(starts)})")
+    used = [i for i, t in enumerate(ticks) if t["flags"] & FLAG_USED]
+    if not starts or not used:
+        return
+    states = {ticks[i].get("state") for i in range(starts[0], used[-1] + 1)}
+    check(states == {HUGGING}, f"hugging from the first sample to the last ({len(used)} used; "
+          f"states {sorted(s for s in states if s is not None)})")
+
+
+def mocap_summary(a):
+    fw = open(a.firmware_log).read() if a.firmware_log else ""
+    m = re.search(r"mocap: (\d+) samples complete, (\d+) incomplete, (\d+) never used, (\d+) stale "
+                  r"\(out of order\), (\d+) resyncs; (\d+) refused by the input check \((\d+) "
+                  r"non-finite, (\d+) implausible\)", fw)
+    check(m is not None, "the firmware's mocap summary")
+    return [int(g) for g in m.groups()] if m else None
+
+
+def scenario_spoof(frames, ticks, a):
+    common(frames, unknown_ids, ticks)
+    hugging_throughout(ticks)
+    m = mocap_summary(a)
+    if m:
+        complete, incomplete, never, stale, resyncs, refused, nonfinite, implausible = m
+        # The spoofed poses are the demo's first: whether the input check's speed gate refuses
+        # them depends on how far the person has moved since (reported, not checked).
+        say(f"  mocap: {complete} complete, {incomplete} incomplete, {stale} stale, {resyncs} "
+            f"resyncs; {implausible} refused as implausible")
+        check(resyncs >= 1, f"the bridge's own numbers taken again after the spoofed ones ({resyncs} resyncs)")
+        check(stale >= 2, f"the bridge's samples behind the spoofed numbers dropped as out of order ({stale})")
+    check_speeds(frames, a)
+
+
+def scenario_flood(frames, ticks, a):
+    flood = {k: v for k, v in unknown_ids.items() if k == 0x1ABCDE00}
+    rest = {k: v for k, v in unknown_ids.items() if k != 0x1ABCDE00}
+    rate = common(frames, rest, ticks)
+    check(sum(flood.values()) >= 3000, f"the flood is on the bus ({sum(flood.values())} frames)")
+    check(abs(rate - TICK_HZ) <= 0.01 * TICK_HZ, f"SYNC on a {TICK_HZ:.0f} Hz grid within 1 % ({rate:.3f} Hz)")
+    hugging_throughout(ticks)
+    check_speeds(frames, a)
+
+
 def check_dbc(path, dbc):
     """Lines of 'candump line | Signal=raw ...' (tests/firmware/protocol_frames.cpp): each frame
     decodes by the DBC to exactly those raw values."""
@@ -446,7 +492,8 @@ def main():
     say(f"check_bus {a.scenario}: {a.log}, {len(frames)} frames, {len(ticks)} ticks")
     {"hug": scenario_hug, "estop": scenario_estop, "mocap_loss": scenario_mocap_loss,
      "heartbeat": scenario_heartbeat, "back_pressure": scenario_back_pressure,
-     "bus_off": scenario_bus_off}[a.scenario](frames, ticks, a)
+     "bus_off": scenario_bus_off, "spoof": scenario_spoof,
+     "flood": scenario_flood}[a.scenario](frames, ticks, a)
     if failures:
         print(f"check_bus {a.scenario}: {len(failures)} check(s) failed")
         return 1

@@ -40,6 +40,17 @@ FIRMWARE=$!
 sleep 1.5
 case "$SCENARIO" in
   estop) sleep 2.0; cansend vcan0 001#0100; sleep 1.0; cansend vcan0 001#0000 ;;
+  spoof)
+    # A second sender on the mocap ids, a second into the hug: three samples numbered from
+    # 30,000 (far ahead of the bridge's), with the demo's first poses.
+    sleep 1.0
+    "$BIN/bbip" mocap-play --can vcan0 --first-sequence 30000 --pause-at 0.02 --pause-for 100 \
+      "$DEMO" > "$OUT/spoof.log" 2>&1 ;;
+  flood)
+    # Another application on the same bus for two seconds of the hug: 4,000 frames with an
+    # extended id the firmware does not know, one every 0.5 ms.
+    sleep 0.5
+    cangen vcan0 -e -I 1ABCDE00 -L 8 -D r -g 0.5 -n 4000 ;;
   bus_off) sleep 2.0; cansend vcan0 20000040#0000000000000000; sleep 0.5
            cansend vcan0 20000100#0000000000000000 ;;
   watchdog)

@@ -1,13 +1,8 @@
-// Proof of "no heap after init": strong replacements of every C allocator (malloc, calloc,
-// realloc, aligned_alloc, posix_memalign, memalign, valloc, pvalloc) and every operator new
-// (plain, array, nothrow, aligned) in this test binary count allocations (DESIGN.md section 5:
-// --wrap=malloc misses libstdc++'s own calls in a dynamic link; EIGEN_RUNTIME_NO_MALLOC is silent
-// under NDEBUG).
-#include <dlfcn.h>
+// Proof of "no heap after init": counting_allocator.cpp replaces every C allocator and every
+// operator new in this test binary and counts the allocations.
 #include <gtest/gtest.h>
 #include <malloc.h>
 
-#include <atomic>
 #include <cstdlib>
 #include <memory>
 #include <new>
@@ -16,142 +11,10 @@
 #include "bbip/fw/controller.hpp"
 #include "bbip/fw/safety_gate.hpp"
 #include "bbip/model/hug_default/model_dims.hpp"
+#include "counting_allocator.hpp"
 
-// This file replaces the allocators and calls each of them: manual memory management is its point.
+// This file calls each allocator: manual memory management is its point.
 // NOLINTBEGIN(cppcoreguidelines-no-malloc,cppcoreguidelines-owning-memory)
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-void note() {
-  if (g_counting.load(std::memory_order_relaxed))
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-}
-using MallocFn = void* (*)(std::size_t);
-using CallocFn = void* (*)(std::size_t, std::size_t);
-using ReallocFn = void* (*)(void*, std::size_t);
-using AlignedFn = void* (*)(std::size_t, std::size_t);
-using PosixMemalignFn = int (*)(void**, std::size_t, std::size_t);
-using PageFn = void* (*)(std::size_t);
-template <typename Fn>
-Fn next_definition(const char* name) {
-  return reinterpret_cast<Fn>(dlsym(RTLD_NEXT, name));
-}
-}  // namespace
-
-void* real_malloc(std::size_t n) {
-  static MallocFn real = reinterpret_cast<MallocFn>(dlsym(RTLD_NEXT, "malloc"));
-  return real(n);
-}
-
-// The C allocator: forward to the next definition (glibc's) after counting.
-extern "C" void* malloc(std::size_t n) {
-  note();
-  return real_malloc(n);
-}
-extern "C" void* calloc(std::size_t a, std::size_t b) {
-  static CallocFn real = nullptr;
-  if (real == nullptr) {
-    // dlsym itself may calloc: serve that one call from a static buffer.
-    static bool resolving = false;
-    alignas(16) static unsigned char early[256];
-    if (resolving) return early;
-    resolving = true;
-    real = reinterpret_cast<CallocFn>(dlsym(RTLD_NEXT, "calloc"));
-    resolving = false;
-  }
-  note();
-  return real(a, b);
-}
-extern "C" void* realloc(void* p, std::size_t n) {
-  static ReallocFn real = reinterpret_cast<ReallocFn>(dlsym(RTLD_NEXT, "realloc"));
-  note();
-  return real(p, n);
-}
-extern "C" void* aligned_alloc(std::size_t alignment, std::size_t n) {
-  static const auto real = next_definition<AlignedFn>("aligned_alloc");
-  note();
-  return real(alignment, n);
-}
-extern "C" int posix_memalign(void** p, std::size_t alignment, std::size_t n) {
-  static const auto real = next_definition<PosixMemalignFn>("posix_memalign");
-  note();
-  return real(p, alignment, n);
-}
-extern "C" void* memalign(std::size_t alignment, std::size_t n) {
-  static const auto real = next_definition<AlignedFn>("memalign");
-  note();
-  return real(alignment, n);
-}
-extern "C" void* valloc(std::size_t n) {
-  static const auto real = next_definition<PageFn>("valloc");
-  note();
-  return real(n);
-}
-extern "C" void* pvalloc(std::size_t n) {
-  static const auto real = next_definition<PageFn>("pvalloc");
-  note();
-  return real(n);
-}
-void* aligned_new(std::size_t n, std::align_val_t a) noexcept {
-  static const auto real = next_definition<AlignedFn>("aligned_alloc");
-  note();
-  const auto align = static_cast<std::size_t>(a);
-  // aligned_alloc wants a size that is a multiple of the alignment.
-  return real(align, ((n == 0 ? 1 : n) + align - 1) / align * align);
-}
-void* operator new(std::size_t n, std::align_val_t a) {
-  if (void* p = aligned_new(n, a)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n, std::align_val_t a) {
-  return operator new(n, a);
-}
-void* operator new(std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
-  return aligned_new(n, a);
-}
-void* operator new[](std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
-  return aligned_new(n, a);
-}
-void operator delete(void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
-}
-void* operator new(std::size_t n) {
-  note();
-  if (void* p = real_malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  return operator new(n);
-}
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  note();
-  return real_malloc(n == 0 ? 1 : n);
-}
-void* operator new[](std::size_t n, const std::nothrow_t& t) noexcept {
-  return operator new(n, t);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 namespace {
 
@@ -175,11 +38,11 @@ OverAligned* volatile g_sink_aligned_array = nullptr;
 TEST(NoHeap, TheCounterSeesEveryAllocator) {
   // Through volatile sinks, so the compiler cannot elide the pairs.
   const auto counted = [](auto&& allocate) {
-    g_allocations = 0;
-    g_counting = true;
+    bbip::test::reset_allocations();
+    bbip::test::count_allocations(true);
     allocate();
-    g_counting = false;
-    return g_allocations.load();
+    bbip::test::count_allocations(false);
+    return bbip::test::allocations();
   };
   EXPECT_EQ(counted([] { g_sink_new = new int(3); }), 1) << "operator new";
   delete g_sink_new;
@@ -221,8 +84,8 @@ TEST(NoHeap, TenThousandTicksAfterInitAllocateNothing) {
             bbip::blob::Status::kOk);
   float y[Dims::kObserved] = {0.7f, 0.0f, 0.1f, 0.5f, -0.2f, 0.0f, 0.5f, 0.2f, 0.0f};
   Filter::Output out;
-  g_allocations = 0;
-  g_counting = true;
+  bbip::test::reset_allocations();
+  bbip::test::count_allocations(true);
   for (int t = 0; t < 10000; ++t) {
     // A slow synthetic motion with every kind of tick: updates, missing and rejected frames,
     // and a reset every hug-length.
@@ -233,8 +96,8 @@ TEST(NoHeap, TenThousandTicksAfterInitAllocateNothing) {
     y[0] = 0.7f;
     if (t % 480 == 479) g_filter.reset();
   }
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0) << "heap allocations during 10000 ticks";
+  bbip::test::count_allocations(false);
+  EXPECT_EQ(bbip::test::allocations(), 0) << "heap allocations during 10000 ticks";
   EXPECT_EQ(g_filter.counters().ticks, 10000u);
   EXPECT_GT(g_filter.counters().predict_only, 0u);
   EXPECT_GT(g_filter.counters().rejected_non_finite, 0u);
@@ -258,8 +121,8 @@ TEST(NoHeap, TheGateBrakingAndHoldingAllocatesNothing) {
   const float y[Dims::kObserved] = {0.7f, 0.0f, 0.9f, 0.5f, -0.2f, 0.2f, 0.5f, 0.2f, 0.2f};
   bbip::fw::GateOutput<bbip::fw::ExactShape<Dims>> out;
   std::uint32_t state = 12345;
-  g_allocations = 0;
-  g_counting = true;
+  bbip::test::reset_allocations();
+  bbip::test::count_allocations(true);
   for (int t = 0; t < 4000; ++t) {
     if (t % 120 == 0) {
       for (float& p : pred) {
@@ -269,8 +132,8 @@ TEST(NoHeap, TheGateBrakingAndHoldingAllocatesNothing) {
     }
     (void)g_gate.step(pred, y, &out);
   }
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0) << "heap allocations in 4000 gate steps";
+  bbip::test::count_allocations(false);
+  EXPECT_EQ(bbip::test::allocations(), 0) << "heap allocations in 4000 gate steps";
   EXPECT_GT(g_gate.counters().braking + g_gate.counters().held, 0u);
   EXPECT_GT(g_gate.counters().limited + g_gate.counters().escaping, 0u);  // and it moves again
 }
@@ -282,16 +145,16 @@ TEST(NoHeap, CapsuleChecksAllocateNothing) {
   const bbip::fw::PlacedCapsule near{{0.5, -1, 0.05}, {0.5, 1, 0.05}, 0.03};
   const bbip::fw::PlacedCapsule far{{0, 0.2, 0}, {1, 0.2, 0}, 0.03};
   int collisions = 0;
-  g_allocations = 0;
-  g_counting = true;
+  bbip::test::reset_allocations();
+  bbip::test::count_allocations(true);
   for (int i = 0; i < 1000; ++i) {
     collisions +=
         bbip::fw::check_capsules(a, near, 0.02, 64) == bbip::fw::PairCheck::kCollision ? 1 : 0;
     collisions +=
         bbip::fw::check_capsules(a, far, 0.02, 64) == bbip::fw::PairCheck::kCollision ? 1 : 0;
   }
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0) << "heap allocations in 2000 capsule checks";
+  bbip::test::count_allocations(false);
+  EXPECT_EQ(bbip::test::allocations(), 0) << "heap allocations in 2000 capsule checks";
   EXPECT_EQ(collisions, 1000);
 }
 

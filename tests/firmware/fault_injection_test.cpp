@@ -16,11 +16,9 @@
 #include <vector>
 
 #include "bbip/fw/controller.hpp"
-#include "bbip/host/dataset.hpp"
-#include "bbip/host/synth.hpp"
-#include "bbip/host/urdf_model.hpp"
 #include "bbip/model/hug_default/model_dims.hpp"
 #include "gate_watch.hpp"
+#include "test_hugs.hpp"
 
 namespace {
 
@@ -39,53 +37,13 @@ int fault_start(int hug_ticks, int fault_ticks) {
   return std::max(kRate / 4, std::min(kRate, hug_ticks - fault_ticks - kRate));
 }
 
-// A hug: the observations and the robot's demonstrated joints, tick by tick.
-struct Hug {
-  std::string name;
-  std::vector<std::array<float, kO>> y;
-  std::vector<std::array<double, kJ>> q;
-};
+using bbip::test::Hug;
 
-Hug from_table(const std::string& name, const Eigen::MatrixXd& t) {
-  Hug h;
-  h.name = name;
-  for (Eigen::Index k = 0; k < t.rows(); ++k) {
-    std::array<float, kO> y{};
-    std::array<double, kJ> q{};
-    for (int o = 0; o < kO; ++o)
-      y[static_cast<std::size_t>(o)] = static_cast<float>(t(k, 1 + o));
-    for (int j = 0; j < kJ; ++j)
-      q[static_cast<std::size_t>(j)] = t(k, 1 + kO + j);
-    h.y.push_back(y);
-    h.q.push_back(q);
-  }
-  return h;
-}
-
-// The committed golden switching demo, and a held-out person's hugs (a population the model was
-// not trained on): one of one class and one switch.
+// The golden switching demo, and a held-out person's middle hug and switch.
 const std::vector<Hug>& hugs() {
-  static const std::vector<Hug> all = [] {
-    std::vector<Hug> v;
-    std::vector<std::string> cols{"t"};
-    cols.insert(cols.end(), m::Dims::kObservedNames.begin(), m::Dims::kObservedNames.end());
-    cols.insert(cols.end(), m::Dims::kControlledNames.begin(), m::Dims::kControlledNames.end());
-    const auto golden = bbip::host::read_csv(std::string(BBIP_SOURCE_DIR) +
-                                             "/tests/golden/left_high_to_right_high_s01_d01.csv");
-    Eigen::MatrixXd t(golden.values.rows(), static_cast<Eigen::Index>(cols.size()));
-    for (std::size_t c = 0; c < cols.size(); ++c)
-      t.col(static_cast<Eigen::Index>(c)) = golden.values.col(golden.column(cols[c]));
-    v.push_back(from_table("golden switch", t));
-    const bbip::host::HugSimulator sim(bbip::host::load_default_robot(), kRate,
-                                       bbip::host::Population::kHeldOut);
-    const auto header = sim.header();
-    EXPECT_TRUE(std::equal(cols.begin(), cols.end(), header.begin())) << "the columns' order";
-    v.push_back(
-        from_table("held-out middle", sim.generate(25, "faults", 1, 0, 1, 1, false, 0.0).table));
-    v.push_back(
-        from_table("held-out switch", sim.generate(25, "faults", 1, 1, 2, 0, false, 0.0).table));
-    return v;
-  }();
+  static const std::vector<Hug> all = {
+      bbip::test::golden_hug(), bbip::test::held_out_hug("held-out middle", "faults", 0, 1, 1),
+      bbip::test::held_out_hug("held-out switch", "faults", 1, 2, 0)};
   return all;
 }
 

@@ -1,0 +1,45 @@
+// This thread's retired user-space instructions, from the CPU's counter (perf_event_open), for
+// the benchmarks and the soak. Unavailable (ok() false) where the kernel or the machine does not
+// give it (perf_event_paranoid, a VM without a PMU).
+#pragma once
+
+#include <linux/perf_event.h>
+#include <sys/ioctl.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
+#include <cstdint>
+
+namespace bbip::test {
+
+class InstructionCounter {
+ public:
+  InstructionCounter() {
+    perf_event_attr attr{};
+    attr.size = sizeof attr;
+    attr.type = PERF_TYPE_HARDWARE;
+    attr.config = PERF_COUNT_HW_INSTRUCTIONS;
+    attr.exclude_kernel = 1;
+    attr.exclude_hv = 1;
+    fd_ = static_cast<int>(syscall(SYS_perf_event_open, &attr, 0, -1, -1, 0));
+    if (fd_ >= 0 && ioctl(fd_, PERF_EVENT_IOC_ENABLE, 0) != 0) close_fd();
+  }
+  ~InstructionCounter() { close_fd(); }
+  InstructionCounter(const InstructionCounter&) = delete;
+  InstructionCounter& operator=(const InstructionCounter&) = delete;
+  bool ok() const { return fd_ >= 0; }
+  std::uint64_t read_count() const {
+    std::uint64_t n = 0;
+    if (fd_ >= 0 && ::read(fd_, &n, sizeof n) != static_cast<ssize_t>(sizeof n)) n = 0;
+    return n;
+  }
+
+ private:
+  void close_fd() {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = -1;
+  }
+  int fd_ = -1;
+};
+
+}  // namespace bbip::test
