@@ -130,4 +130,32 @@ TEST(BoardFaults, ASpoofedSequenceCostsAFewSamplesNotTheHug) {
   EXPECT_EQ(rig.app.counters().samples_used - used, 59u - (board::MocapReceiver::kResync - 1));
 }
 
+// A drive that reboots mid-hug (its boot-up message, then pre-operational heartbeats) takes no
+// PDOs, and its last statusword is stale: fault in the next tick with a quick stop to every
+// drive, then, once its heartbeats have been fresh for the recovery time, the drives start again
+// and the next sample starts a new hug.
+TEST(BoardFaults, ADriveRebootingMidHugFaultsAndTheDrivesRestart) {
+  Rig rig;
+  const auto samples = demo_samples();
+  start_hug(rig, samples, 60);
+  rig.drives[4].boot(rig.clock.now_ns(), &rig.out);
+  rig.send_drive_frames(4);
+  rig.tick();
+  EXPECT_EQ(rig.app.state(), AppState::kFault);
+  EXPECT_EQ(rig.last_rpdos().size(), static_cast<std::size_t>(kDrives));
+  for (const auto& [cw, target] : rig.last_rpdos())
+    EXPECT_EQ(cw, board::controlword::kQuickStop);
+  std::size_t k = 61;
+  while (rig.app.state() != AppState::kHugging && k < 400) {
+    rig.send_sample(samples[k].data(), static_cast<std::uint16_t>(k));
+    rig.tick();
+    ++k;
+  }
+  EXPECT_EQ(rig.app.state(), AppState::kHugging);
+  EXPECT_EQ(rig.app.counters().restarts, 1u);
+  EXPECT_EQ(rig.app.counters().hugs, 2u);
+  for (const auto& d : rig.drives)
+    EXPECT_EQ(d.state(), board::DriveState::kOperationEnabled);
+}
+
 }  // namespace

@@ -43,7 +43,7 @@ enum class Fault : std::uint8_t {
   kNone = 0,
   kHeartbeatLost = 1,
   kEmergency = 2,   // an EMCY with an error code
-  kDriveFault = 3,  // a drive left operation enabled on its own
+  kDriveFault = 3,  // a drive left operation enabled, or NMT operational (a reboot), on its own
   kBusOff = 4,
   kStartupTimeout = 5,
   kSdoAbort = 6,
@@ -313,7 +313,8 @@ class BoardApp {
 
   bool bus_off() const { return port_->bus_state() == hal::BusState::kBusOff; }
 
-  // The run-time checks of every drive: a missing heartbeat, an EMCY, a drive out of operation.
+  // The run-time checks of every drive: a missing heartbeat, an EMCY, a drive out of operation
+  // (its statusword, or its NMT state after a reboot).
   // A heartbeat counts as heard when the firmware reads it; after a tick of its own that overran,
   // or while frames are still queued, the heartbeats may be waiting unread: no verdict then.
   void watch_drives(bool judge_heartbeats) {
@@ -328,6 +329,9 @@ class BoardApp {
       if (l.emcy_code != 0) return fail(Fault::kEmergency, j);
       if (drive_state(l.statusword) != DriveState::kOperationEnabled)
         return fail(Fault::kDriveFault, j);
+      // A drive that rebooted says so in its boot-up message and heartbeats (pre-operational):
+      // it takes no PDOs, and its last statusword is stale.
+      if (l.nmt != NmtState::kOperational) return fail(Fault::kDriveFault, j);
     }
   }
 
@@ -788,7 +792,7 @@ inline const char* fault_name(Fault f) {
     case Fault::kEmergency:
       return "drive emergency (EMCY)";
     case Fault::kDriveFault:
-      return "drive left operation enabled";
+      return "drive left operation (enabled, or NMT operational)";
     case Fault::kBusOff:
       return "bus-off";
     case Fault::kStartupTimeout:
