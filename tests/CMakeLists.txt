@@ -177,14 +177,17 @@ add_test(NAME can.dbc_frames
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(can.dbc_frames PROPERTIES LABELS can)
 if(NOT BBIP_SANITIZE)
-  foreach(scenario hug estop mocap_loss heartbeat back_pressure bus_off watchdog spoof flood)
+  foreach(scenario hug estop mocap_loss heartbeat back_pressure bus_off watchdog spoof flood
+          drive_reboot bus_down)
     add_test(NAME can.bus_${scenario}
       COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/can/run_scenario.sh ${scenario}
               ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/can/${scenario})
     set_tests_properties(can.bus_${scenario} PROPERTIES LABELS can RUN_SERIAL TRUE TIMEOUT 600)
   endforeach()
-  # Issue 25's faults on the kernel: a spoofed mocap sender, a flood of foreign frames.
-  set_tests_properties(can.bus_spoof can.bus_flood PROPERTIES LABELS "can;robustness")
+  # Issue 25's faults on the kernel: a spoofed mocap sender, a flood of foreign frames, drives
+  # rebooting mid-hug, the interface down and up again.
+  set_tests_properties(can.bus_spoof can.bus_flood can.bus_drive_reboot can.bus_bus_down
+    PROPERTIES LABELS "can;robustness")
 endif()
 
 # Issue 20 (the learning core on other data): one set of defaults, the config's form and units.

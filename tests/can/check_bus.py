@@ -420,6 +420,56 @@ def mocap_summary(a):
     return [int(g) for g in m.groups()] if m else None
 
 
+def scenario_drive_reboot(frames, ticks, a):
+    common(frames, unknown_ids, ticks)
+    starts = [i for i, t in enumerate(ticks) if t["flags"] & FLAG_RESET]
+    check(len(starts) >= 1, "a hug started")
+    if not starts:
+        return
+    t_hug = ticks[starts[0]]["t_sync"]
+    # A drive's boot-up message: its heartbeat with NMT state 0.
+    boots = [(t, fid - 0x700) for t, _, fid, _, data in frames
+             if 0x701 <= fid <= 0x70E and data[:1] == b"\x00" and t > t_hug]
+    first = [n for t, n in boots if t - boots[0][0] < 0.1] if boots else []
+    check(len(first) >= 2, f"two drives boot up in the hug (nodes {sorted(set(first))})")
+    if not boots:
+        return
+    i = first_after(ticks, boots[0][0])
+    f = next((k for k in range(i, min(i + 3, len(ticks))) if ticks[k].get("state") == FAULT), None)
+    check(f is not None, "fault within two ticks of the first boot-up")
+    if f is None:
+        return
+    check(len(ticks[f]["rpdo"]) == 14 and all(cw == QUICK_STOP for cw, _ in ticks[f]["rpdo"].values()),
+          "quick stop to every drive in the fault's tick")
+    ready = next((k for k in range(f, len(ticks)) if ticks[k].get("state") == READY), None)
+    check(ready is not None, "ready again once every drive is back")
+    later = [k for k in starts if k > f]
+    check(bool(later), "a new hug after the restart")
+    if later:
+        hugging_throughout(ticks[later[0] - 1:])
+    check_speeds(frames, a)
+
+
+def scenario_bus_down(frames, ticks, a):
+    # The capture has a gap while the interface was down: no SYNC-rate check.
+    check(not unknown_ids, "every frame is in the DBC")
+    fw = open(a.firmware_log).read() if a.firmware_log else ""
+    m = re.search(r"(\d+) other send failures", fw)
+    failed = int(m.group(1)) if m else 0
+    check(failed > 0, f"sends failed while the interface was down ({failed})")
+    check("fault: drive heartbeat lost" in fw, "the drives' heartbeats lost: fault")
+    check("restarting the drives" in fw, "the drives restarted once the bus was back")
+    check("firmware exit 0" in fw, "the firmware ran to its end")
+    starts = [i for i, t in enumerate(ticks) if t["flags"] & FLAG_RESET]
+    check(len(starts) == 2, f"a second hug after the restart ({len(starts)} hugs)")
+    faults = [i for i, t in enumerate(ticks) if t.get("state") == FAULT]
+    check(bool(faults) and all(cw == QUICK_STOP for cw, _ in ticks[faults[0]]["rpdo"].values()),
+          "quick stop to every drive while in fault")
+    if len(starts) == 2:
+        hugging_throughout(ticks[starts[1] - 1:])
+    check_speeds(frames, a)
+
+
 def scenario_spoof(frames, ticks, a):
     common(frames, unknown_ids, ticks)
     hugging_throughout(ticks)
@@ -492,7 +542,8 @@ def main():
     say(f"check_bus {a.scenario}: {a.log}, {len(frames)} frames, {len(ticks)} ticks")
     {"hug": scenario_hug, "estop": scenario_estop, "mocap_loss": scenario_mocap_loss,
      "heartbeat": scenario_heartbeat, "back_pressure": scenario_back_pressure,
-     "bus_off": scenario_bus_off, "spoof": scenario_spoof,
+     "bus_off": scenario_bus_off, "spoof": scenario_spoof, "drive_reboot": scenario_drive_reboot,
+     "bus_down": scenario_bus_down,
      "flood": scenario_flood}[a.scenario](frames, ticks, a)
     if failures:
         print(f"check_bus {a.scenario}: {len(failures)} check(s) failed")

@@ -10,6 +10,7 @@ DRIVE_ARGS="" FW_ARGS="" MOCAP_ARGS=""
 if [ -n "$MODEL" ]; then FW_ARGS="--model $MODEL" MOCAP_ARGS="--model $MODEL"; fi
 case "$SCENARIO" in
   heartbeat) DRIVE_ARGS="--silence 5@3.5:1.5" ;;
+  drive_reboot) DRIVE_ARGS="--reboot 5@3.5 --reboot 11@3.5" ;;  # two drives, a second into the hug
   mocap_loss) MOCAP_ARGS="$MOCAP_ARGS --pause-at 1.5 --pause-for 1.0" ;;
   back_pressure) insmod $M/net/sched/sch_tbf.ko || exit 1 ;;
   watchdog)
@@ -40,6 +41,13 @@ FIRMWARE=$!
 sleep 1.5
 case "$SCENARIO" in
   estop) sleep 2.0; cansend vcan0 001#0100; sleep 1.0; cansend vcan0 001#0000 ;;
+  bus_down)
+    # The interface down for half a second, a second into the hug, then up again.
+    # candump exits when its interface goes down: a second one captures from the moment it is
+    # back, into the same log.
+    sleep 1.0; ip link set vcan0 down; sleep 0.5; ip link set vcan0 up
+    candump -L -r 67108864 "vcan0,180~780,#FFFFFFFF" >> "$OUT/bus.log" &
+    CANDUMP=$! ;;
   spoof)
     # A second sender on the mocap ids, a second into the hug: three samples numbered from
     # 30,000 (far ahead of the bridge's), with the demo's first poses.
@@ -70,7 +78,7 @@ case "$SCENARIO" in
 esac
 wait $MOCAP
 case "$SCENARIO" in
-  heartbeat|bus_off|estop) sleep 3.0 ;;
+  heartbeat|bus_off|estop|drive_reboot|bus_down) sleep 3.0 ;;
   *) sleep 0.5 ;;
 esac
 kill -TERM $FIRMWARE; wait $FIRMWARE; echo "firmware exit $?" >> "$OUT/firmware.log"
