@@ -13,16 +13,6 @@ namespace {
 using namespace bbip;
 using namespace bbip::test;
 
-// A hug under way for `ticks` ticks.
-void start_hug(Rig& rig, const std::vector<std::vector<float>>& samples, std::size_t ticks) {
-  ASSERT_TRUE(rig.run_until(AppState::kReady, 120));
-  for (std::size_t k = 0; k < ticks; ++k) {
-    rig.send_sample(samples[k].data(), static_cast<std::uint16_t>(k));
-    rig.tick();
-  }
-  ASSERT_EQ(rig.app.state(), AppState::kHugging);
-}
-
 // Dropouts from one frame to 2.5 s (issue 25): the board holds only once no sample has come for
 // the mocap timeout (250 ms: the 31st tick without one) and follows the person again with the
 // first sample back; a hold past 2 s at rest ends the interaction, and that sample starts a new

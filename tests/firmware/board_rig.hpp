@@ -128,4 +128,14 @@ inline std::vector<std::vector<float>> demo_samples() {
   return rows;
 }
 
+// Common set-up: a hug under way for `ticks` ticks of `samples`.
+inline void start_hug(Rig& rig, const std::vector<std::vector<float>>& samples, std::size_t ticks) {
+  ASSERT_TRUE(rig.run_until(AppState::kReady, 120));
+  for (std::size_t k = 0; k < ticks; ++k) {
+    rig.send_sample(samples[k].data(), static_cast<std::uint16_t>(k));
+    rig.tick();
+  }
+  ASSERT_EQ(rig.app.state(), AppState::kHugging);
+}
+
 }  // namespace bbip::test

@@ -81,16 +81,6 @@ TEST(Board, HugTargetsAreTheReplaysGatedCommands) {
   EXPECT_EQ(differ, 0) << "of " << n * kDrives << " targets";
 }
 
-// Common set-up: a hug under way for `ticks` ticks.
-void start_hug(Rig& rig, const std::vector<std::vector<float>>& samples, std::size_t ticks) {
-  ASSERT_TRUE(rig.run_until(AppState::kReady, 120));
-  for (std::size_t k = 0; k < ticks; ++k) {
-    rig.send_sample(samples[k].data(), static_cast<std::uint16_t>(k));
-    rig.tick();
-  }
-  ASSERT_EQ(rig.app.state(), AppState::kHugging);
-}
-
 TEST(Board, EstopHaltsEveryDriveInTheNextTick) {
   Rig rig;
   const auto samples = demo_samples();
