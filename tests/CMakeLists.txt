@@ -149,6 +149,9 @@ endif()
 # Issue 25: faults in the observations of whole hugs, through the controller tick.
 bbip_add_gtest(fault_injection_test LABELS robustness SOURCES firmware/fault_injection_test.cpp
   LIBS bbip_model_hug_default)
+if(BBIP_SANITIZE)
+  target_compile_definitions(fault_injection_test PRIVATE BBIP_FAULT_HUGS=1)
+endif()
 target_include_directories(kinematics_test SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(kinematics_test PRIVATE ${orocos_kdl_LIBRARIES})
 # Issue 22 (the board application): the state machine on an in-process bus with the drive
