@@ -146,11 +146,13 @@ if(NOT BBIP_SANITIZE)
     SOURCES firmware/soak_test.cpp firmware/counting_allocator.cpp
     LIBS bbip_model_hug_default ${CMAKE_DL_LIBS})
 endif()
-# Issue 25: faults in the observations of whole hugs, through the controller tick.
-bbip_add_gtest(fault_injection_test LABELS robustness SOURCES firmware/fault_injection_test.cpp
-  LIBS bbip_model_hug_default)
-if(BBIP_SANITIZE)
-  target_compile_definitions(fault_injection_test PRIVATE BBIP_FAULT_HUGS=1)
+# Issue 25: faults in the observations of whole hugs, through the controller tick. In the plain
+# presets: a tick under the sanitizers costs about 30 times as much (the golden demo alone took
+# 50 s of the asan preset's ctest), and the sanitizers see the input check's paths in filter_test
+# and the board's in board_faults_test.
+if(NOT BBIP_SANITIZE)
+  bbip_add_gtest(fault_injection_test LABELS robustness SOURCES firmware/fault_injection_test.cpp
+    LIBS bbip_model_hug_default)
 endif()
 target_include_directories(kinematics_test SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(kinematics_test PRIVATE ${orocos_kdl_LIBRARIES})

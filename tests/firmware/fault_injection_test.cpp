@@ -40,20 +40,10 @@ int fault_start(int hug_ticks, int fault_ticks) {
 using bbip::test::Hug;
 
 // The golden switching demo, and a held-out person's middle hug and switch.
-// The sanitizer build runs the golden demo alone (BBIP_FAULT_HUGS=1): a tick there costs about
-// 30 times as much, and the memory and UB checks need each path once, not three hugs of it.
-#ifndef BBIP_FAULT_HUGS
-#define BBIP_FAULT_HUGS 3
-#endif
 const std::vector<Hug>& hugs() {
-  static const std::vector<Hug> all = [] {
-    std::vector<Hug> v{bbip::test::golden_hug()};
-    if (BBIP_FAULT_HUGS > 1) {
-      v.push_back(bbip::test::held_out_hug("held-out middle", "faults", 0, 1, 1));
-      v.push_back(bbip::test::held_out_hug("held-out switch", "faults", 1, 2, 0));
-    }
-    return v;
-  }();
+  static const std::vector<Hug> all = {
+      bbip::test::golden_hug(), bbip::test::held_out_hug("held-out middle", "faults", 0, 1, 1),
+      bbip::test::held_out_hug("held-out switch", "faults", 1, 2, 0)};
   return all;
 }
 
