@@ -9,7 +9,8 @@
 // -ffast-math -ffp-contract=fast after the policy's flags: FMA and reassociation, other bits).
 // Where the kernel lets a process count its own instructions (perf_event_open, user space only),
 // the tick benchmarks also report the median of each tick's retired instructions (instr_p50):
-// the count for the builds that valgrind cannot run (AVX-512).
+// the count for the builds that valgrind cannot run (AVX-512), and of its CPU cycles
+// (cycles_p50), which a shared machine's scheduling does not inflate as it does the time.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -28,7 +29,7 @@
 #include "bbip/fw/controller.hpp"
 #include "bbip/fw/safety_gate.hpp"
 #include "bbip/model/hug_default/model_dims.hpp"
-#include "instruction_counter.hpp"
+#include "cpu_counter.hpp"
 
 namespace {
 
@@ -96,20 +97,25 @@ void BM_Tick(benchmark::State& state, const std::uint8_t* blob_bytes, std::size_
   std::vector<double> us;  // every tick's own duration, for the median, p99 and max
   us.reserve(
       static_cast<std::size_t>(std::max<benchmark::IterationCount>(state.max_iterations, 1 << 16)));
-  std::vector<double> instr;  // every tick's retired instructions, where they can be counted
-  const bbip::test::InstructionCounter counter;
+  // Every tick's retired instructions and CPU cycles, where they can be counted.
+  std::vector<double> instr, cycles;
+  const bbip::test::CpuCounter counter, cycle_counter(bbip::test::CpuEvent::kCycles);
   if (counter.ok()) instr.reserve(us.capacity());
+  if (cycle_counter.ok()) cycles.reserve(us.capacity());
   for (auto _ : state) {
     y[5] = 0.1f + 0.4f * static_cast<float>(t % 480) / 480.0f;
     const auto t0 = std::chrono::steady_clock::now();
+    const std::uint64_t c0 = cycle_counter.read_count();
     const std::uint64_t i0 = counter.read_count();
     benchmark::DoNotOptimize(one_tick(*f, y, &out));
     benchmark::ClobberMemory();
     const std::uint64_t i1 = counter.read_count();
+    const std::uint64_t c1 = cycle_counter.read_count();
     const auto t1 = std::chrono::steady_clock::now();
     if (us.size() < us.capacity())
       us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
     if (instr.size() < instr.capacity()) instr.push_back(static_cast<double>(i1 - i0));
+    if (cycles.size() < cycles.capacity()) cycles.push_back(static_cast<double>(c1 - c0));
     if (t < kHashTicks) {
       for (float v : out.prediction.controlled)
         mix(v);
@@ -132,6 +138,10 @@ void BM_Tick(benchmark::State& state, const std::uint8_t* blob_bytes, std::size_
   if (!instr.empty()) {
     std::sort(instr.begin(), instr.end());
     state.counters["instr_p50"] = instr[instr.size() / 2];
+  }
+  if (!cycles.empty()) {
+    std::sort(cycles.begin(), cycles.end());
+    state.counters["cycles_p50"] = cycles[cycles.size() / 2];
   }
   state.counters["members"] = Dims::kMembers;
   state.counters["sizeof_filter_bytes"] = static_cast<double>(sizeof(Filter));

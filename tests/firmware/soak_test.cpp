@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include "../bench/instruction_counter.hpp"
+#include "../bench/cpu_counter.hpp"
 #include "bbip/fw/controller.hpp"
 #include "bbip/model/hug_default/model_dims.hpp"
 #include "counting_allocator.hpp"
@@ -82,7 +82,7 @@ TEST(Soak, HugAfterHugStaysFiniteAllocatesNothingAndRepeatsItsBits) {
   std::vector<std::uint64_t> instr_second, instr_last;
   instr_second.reserve(static_cast<std::size_t>(per_pass));
   instr_last.reserve(static_cast<std::size_t>(per_pass));
-  const bbip::test::InstructionCounter counter;
+  const bbip::test::CpuCounter counter;
   float rest[kJ] = {};
   float q_last[kJ] = {};
   bool have_q = false;

@@ -37,11 +37,11 @@ class Basis {
       phi[b] = gaussian_basis(phase, centre_[b], inv_two_width_);
   }
 
-  // phi[j][0..basis()) at phase_of(j) for j < n, a vector of members at a time (the lanes of a
-  // vector past n compute phase 0 and are not stored): the bits of at() for each member.
+  // phi[b * stride + j] at phase_of(j) for b < basis(), j < n: basis function by basis function,
+  // a vector of members at a time, whole vectors stored (the lanes past n compute phase 0, so
+  // stride >= n rounded up to whole vectors): the bits of at() for each member.
   template <typename PhaseOf>
-  void at_members(const Shape& sh, int n, const PhaseOf& phase_of,
-                  Scalar (*phi)[Shape::kMaxBasis]) const {
+  void at_members(const Shape& sh, int n, const PhaseOf& phase_of, Scalar* phi, int stride) const {
     using L = Lanes<Scalar>;
     constexpr int kK = L::kCount;
     for (int j0 = 0; j0 < n; j0 += kK) {
@@ -49,12 +49,8 @@ class Basis {
       for (int k = 0; k < kK; ++k)
         ph[k] = j0 + k < n ? phase_of(j0 + k) : Scalar(0);
       const typename L::V phase = L::load(ph);
-      for (int b = 0; b < sh.basis(); ++b) {
-        Scalar out[kK];
-        L::store(out, gaussian_basis(phase, centre_[b], inv_two_width_));
-        for (int k = 0; k < kK && j0 + k < n; ++k)
-          phi[j0 + k][b] = out[k];
-      }
+      for (int b = 0; b < sh.basis(); ++b)
+        L::store(phi + b * stride + j0, gaussian_basis(phase, centre_[b], inv_two_width_));
     }
   }
 

@@ -95,10 +95,9 @@ class BlendedFilter {
     lookahead_.remember(shape_, y);
     if (!enkf_.predict_observations(shape_, ensemble_, basis_)) return false;
     if (prior_evidence_) {
-      const auto member_basis = [this](int j) { return enkf_.member_basis(j); };
       for (int c = 0; c < shape_.classes(); ++c) {
-        if (!prior_predictive_.evaluate(shape_, c, view_, ensemble_, basis_, member_basis,
-                                        lookahead_, y)) {
+        if (!prior_predictive_.evaluate(shape_, c, view_, ensemble_, basis_, enkf_.member_basis(),
+                                        enkf_.kPhiStride, lookahead_, y)) {
           return false;
         }
       }

@@ -10,6 +10,7 @@
 #include "bbip/fw/ensemble.hpp"
 #include "bbip/fw/gaussian.hpp"
 #include "bbip/fw/lanes.hpp"
+#include "bbip/fw/member_dots.hpp"
 #include "bbip/fw/rng.hpp"
 
 namespace bbip::fw {
@@ -22,8 +23,15 @@ class EnkfUpdate {
   using V = typename L::V;
   static constexpr int kLanes = L::kCount;
   static constexpr int kStride = Ensemble<Shape, Scalar>::kStride;
-  static constexpr int kBlock = 32;       // members per block of the cross-covariance
-  static constexpr int kMeanVectors = 4;  // the state mean's vectors summed side by side
+  static constexpr int kBlock = 32;  // members per block of the cross-covariance
+  // SSE2 broadcasts a float in two instructions, so the cross-covariance broadcasts a block's HA
+  // entries once into hb_; AVX and NEON broadcast from memory inside the multiply or in one
+  // instruction, and there a buffer only fills the L1 cache (measured: docs/performance.md).
+#if defined(__SSE2__) && !defined(__AVX__)
+  static constexpr bool kBroadcastBlock = true;
+#else
+  static constexpr bool kBroadcastBlock = false;
+#endif
 
  public:
   void load(const Shape& sh, const blob::ModelView& view) {
@@ -46,22 +54,26 @@ class EnkfUpdate {
       const int off = sh.offset(c);
       const int n = sh.members(c);
       Scalar* hmean = hmean_[c];
-      for (int o = 0; o < sh.observed(); ++o)
-        hmean[o] = Scalar(0);
       basis.at_members(
-          sh, n, [&](int j) { return ens.member(off + j)[kPhase]; }, phi_ + off);
-      for (int j = 0; j < n; ++j) {
-        const Scalar* x = ens.member(off + j);
-        const Scalar* phi = phi_[off + j];
-        for (int o = 0; o < sh.observed(); ++o) {
-          const Scalar* w = x + blob::state::weight(o, 0, sh.basis());
-          Scalar acc = Scalar(0);
-          for (int b = 0; b < sh.basis(); ++b)
-            acc += phi[b] * w[b];
-          H_[off + j][o] = acc;
-          hmean[o] += acc;
+          sh, n, [&](int j) { return ens.member(off + j)[kPhase]; }, phi_ + off, kPhiStride);
+      // h(x_j), four members at a time (member_dots.hpp), then their sum over the members in
+      // order, a row of observations at a time.
+      using Q = MemberQuad<Scalar>;
+      for (int j0 = 0; j0 < n; j0 += 4) {
+        const int count = n - j0 < 4 ? n - j0 : 4;
+        const unsigned char* rows[4];
+        for (int k = 0; k < 4; ++k) {
+          const Scalar* x = ens.member(off + j0 + (k < count ? k : 0));
+          rows[k] =
+              reinterpret_cast<const unsigned char*>(x + blob::state::weight(0, 0, sh.basis()));
         }
+        typename Q::V phi[Shape::kMaxBasis], h[kDo];
+        for (int b = 0; b < sh.basis(); ++b)
+          Q::load(phi_ + b * kPhiStride + off + j0, phi[b]);
+        member_dots<Scalar, Scalar>(sh.observed(), sh.basis(), rows, phi, h);
+        member_rows(sh.observed(), count, h, H_ + off + j0);
       }
+      row_sum(H_ + off, n, sh.observed(), hmean);
       Scalar Sm[kDo][kDo];
       centred_covariance(H_ + off, n, sh.observed(), hmean, R_, Sm);  // H_ rows become HA
       if (!cholesky_positive(Sm, sh.observed(), Ls_[c])) return false;
@@ -69,9 +81,16 @@ class EnkfUpdate {
     return true;
   }
 
-  // Basis values at member j's phase (predict_observations()).
-  const Scalar* member_basis(int j) const { return phi_[j]; }
-  const Scalar (&measurement_noise() const)[kDo][kDo] { return R_; }
+  // Basis values at each member's phase (predict_observations()): member j's value b at
+  // member_basis()[b * kPhiStride + j].
+  const Scalar* member_basis() const {
+    return phi_;
+  }
+  // Whole vectors of members past the last, in the width of the vectors and of member_dots().
+  static constexpr int kPhiStride = Shape::kMaxMembers + (kLanes > 4 ? kLanes : 4);
+  const Scalar (&measurement_noise() const)[kDo][kDo] {
+    return R_;
+  }
 
   // The update of class c's sub-ensemble with the gain scaled by its class probability p
   // (predict_observations() has run). False when a non-finite number appears; then nothing has
@@ -94,14 +113,12 @@ class EnkfUpdate {
     // to block through P_. Each sum runs over the members in order, as it would one entry at a
     // time: the same bits on every SIMD width.
     const int vectors = (ns + kLanes - 1) / kLanes;
-    int v0 = 0;
-    for (; v0 + kMeanVectors <= vectors; v0 += kMeanVectors)  // independent sums side by side
-      state_mean<kMeanVectors>(ens, off, n, v0, inv_n);
-    for (; v0 < vectors; ++v0)
-      state_mean<1>(ens, off, n, v0, inv_n);
+    ens.column_sums(off, n, 0, vectors * kLanes, xmean_);  // whole rows: padded with zeros
+    for (int v = 0; v < vectors; ++v)
+      L::store(xmean_ + v * kLanes, L::load(xmean_ + v * kLanes) * L::splat(inv_n));
     for (int j0 = 0; j0 < n; j0 += kBlock) {
       const int count = n - j0 < kBlock ? n - j0 : kBlock;
-      for (int k = 0; k < count; ++k) {
+      for (int k = 0; k < count && kBroadcastBlock; ++k) {
         for (int o = 0; o < no; ++o)
           hb_[k][o] = L::splat(H_[off + j0 + k][o]);
       }
@@ -115,7 +132,7 @@ class EnkfUpdate {
         for (int k = 0; k < count; ++k) {
           const V dx = L::load(ens.member(off + j0 + k) + s0) - xm;
           for (int o = 0; o < no; ++o)
-            acc[o] += hb_[k][o] * dx;
+            acc[o] += (kBroadcastBlock ? hb_[k][o] : L::splat(H_[off + j0 + k][o])) * dx;
         }
         for (int o = 0; o < no; ++o)
           L::store(P_[o] + s0, acc[o]);
@@ -125,16 +142,21 @@ class EnkfUpdate {
     // vector of members at a time, each lane one member's operations in their order (the lanes
     // past the last member compute with zeros and are not kept); e_j are member j's next
     // observed() normal draws.
+    // The class's n x observed() draws, member by member, into G_'s rows (each read before the
+    // gains overwrite it).
+    rng.normals(G_, n * no);
+    for (int j = n - 1; j > 0 && no < kDo; --j) {  // rows of kDo, from the last (no-op if equal)
+      for (int o = no - 1; o >= 0; --o)
+        G_[j * kDo + o] = G_[j * no + o];
+    }
     const Scalar pc = p * inv_n1;
     for (int j0 = 0; j0 < n; j0 += kLanes) {
       const int count = n - j0 < kLanes ? n - j0 : kLanes;
-      Scalar draws[kLanes * kDo];
-      rng.normals(draws, count * no);
       V e[kDo], h[kDo], g[kDo];
       for (int o = 0; o < no; ++o) {
         Scalar ek[kLanes], hk[kLanes];
         for (int k = 0; k < kLanes; ++k) {
-          ek[k] = k < count ? draws[k * no + o] : Scalar(0);
+          ek[k] = k < count ? G_[(j0 + k) * kDo + o] : Scalar(0);
           hk[k] = k < count ? H_[off + j0 + k][o] : Scalar(0);
         }
         e[o] = L::load(ek);
@@ -161,18 +183,12 @@ class EnkfUpdate {
         Scalar gk[kLanes];
         L::store(gk, g[o] * L::splat(pc));
         for (int k = 0; k < count; ++k)
-          G_[j0 + k][o] = gk[k];
+          G_[(j0 + k) * kDo + o] = gk[k];
       }
     }
-    bool ok = true;
-    for (int j = 0; j < n; ++j) {
-      for (int o = 0; o < no; ++o)
-        ok = ok && finite(G_[j][o]);
-    }
-    for (int o = 0; o < no && ok; ++o) {
-      for (int s = 0; s < ns; ++s)
-        ok = ok && finite(P_[o][s]);
-    }
+    bool ok = all_finite(G_, n * kDo);  // rows past no hold zeros or draws: finite
+    for (int o = 0; o < no; ++o)
+      ok = all_finite(P_[o], ns) && ok;
     if (!ok) return false;
     // x_j += P^T g_j: the member's row a vector at a time, its nine gains in registers, each
     // entry's terms added in the order of o.
@@ -180,7 +196,7 @@ class EnkfUpdate {
       Scalar* x = ens.member(off + j);
       V g[kDo];
       for (int o = 0; o < no; ++o)
-        g[o] = L::splat(G_[j][o]);
+        g[o] = L::splat(G_[j * kDo + o]);
       BBIP_UNROLL_VECTORS
       for (int v = 0; v < vectors; ++v) {
         const int s0 = v * kLanes;
@@ -195,31 +211,17 @@ class EnkfUpdate {
   }
 
  private:
-  // xmean_ over vectors [v0, v0 + K) of the n members from off: K sums side by side, each over
-  // the members in order.
-  template <int K>
-  void state_mean(const Ensemble<Shape, Scalar>& ens, int off, int n, int v0, Scalar inv_n) {
-    V sum[K] = {};
-    for (int j = 0; j < n; ++j) {
-      const Scalar* x = ens.member(off + j) + v0 * kLanes;
-      for (int k = 0; k < K; ++k)
-        sum[k] += L::load(x + k * kLanes);
-    }
-    for (int k = 0; k < K; ++k)
-      L::store(xmean_ + (v0 + k) * kLanes, sum[k] * L::splat(inv_n));
-  }
-
   Scalar R_[kDo][kDo] = {};
   Scalar Lr_[kDo][kDo] = {};
-  Scalar phi_[Shape::kMaxMembers][Shape::kMaxBasis] = {};
+  Scalar phi_[Shape::kMaxBasis * kPhiStride] = {};
   // Predicted observations, then their deviations HA; rows of whole vectors (centred_covariance).
   Scalar H_[Shape::kMaxMembers][L::padded(kDo)] = {};
   Scalar hmean_[Shape::kMaxClasses][kDo] = {};
   Scalar Ls_[Shape::kMaxClasses][kDo][kDo] = {};
-  Scalar G_[Shape::kMaxClassMembers][kDo] = {};  // gains
+  Scalar G_[Shape::kMaxClassMembers * kDo] = {};  // member j's gains (draws first) from j kDo
   Scalar P_[kDo][kStride] = {};
   Scalar xmean_[kStride] = {};
-  V hb_[kBlock][kDo] = {};  // a block's HA entries, each broadcast to a vector
+  V hb_[kBroadcastBlock ? kBlock : 1][kDo] = {};  // a block's HA entries, each broadcast
 };
 
 }  // namespace bbip::fw

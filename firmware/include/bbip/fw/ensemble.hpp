@@ -71,10 +71,50 @@ class Ensemble {
     x[kVelocity] = clamp(x[kVelocity], Scalar(0), vmax_[c]);
   }
 
+  // sum[i] = the sum of member(j)[first + i] over the n members j from off, in order, for
+  // i < count: K vectors of entries side by side in registers while the members go by (each row
+  // read once per K vectors); a last part vector whole where the row's padding allows.
+  void column_sums(int off, int n, int first, int count, Scalar* sum) const {
+    int i0 = 0;
+    for (; i0 + kSumVectors * kLanes <= count; i0 += kSumVectors * kLanes)
+      column_sums<kSumVectors>(off, n, first + i0, sum + i0);
+    for (; i0 + kLanes <= count; i0 += kLanes)
+      column_sums<1>(off, n, first + i0, sum + i0);
+    if (i0 < count && first + i0 + kLanes <= kStride) {  // the last part vector, in the row
+      Scalar last[kLanes];
+      column_sums<1>(off, n, first + i0, last);
+      for (; i0 < count; ++i0)
+        sum[i0] = last[i0 % kLanes];
+    }
+    for (; i0 < count; ++i0) {
+      Scalar acc = Scalar(0);
+      for (int j = 0; j < n; ++j)
+        acc += X_[off + j][first + i0];
+      sum[i0] = acc;
+    }
+  }
+
   Scalar* member(int j) { return X_[j]; }
   const Scalar* member(int j) const { return X_[j]; }
 
  private:
+  using L = Lanes<Scalar>;
+  using V = typename L::V;
+  static constexpr int kLanes = L::kCount;
+  static constexpr int kSumVectors = 8;  // column sums side by side (16 SIMD registers on SSE2)
+
+  template <int K>
+  void column_sums(int off, int n, int first, Scalar* sum) const {
+    V acc[K] = {};
+    for (int j = 0; j < n; ++j) {
+      const Scalar* x = X_[off + j] + first;
+      for (int k = 0; k < K; ++k)
+        acc[k] += L::load(x + k * kLanes);
+    }
+    for (int k = 0; k < K; ++k)
+      L::store(sum + k * kLanes, acc[k]);
+  }
+
   Scalar X_[Shape::kMaxMembers][kStride] = {};
   Scalar noise_[Shape::kMaxMembers] = {};  // this predict's standard normal draws
   Scalar vmax_[Shape::kMaxClasses] = {};

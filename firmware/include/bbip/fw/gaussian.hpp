@@ -12,6 +12,29 @@ constexpr bool finite(Scalar v) {
   return v == v && v - v == Scalar(0);
 }
 
+// True when p[0..count) are all finite: v - v is +0 for a finite v and NaN for an infinite or NaN
+// one, and a sum of +0s stays +0. A vector at a time (bbip/fw/lanes.hpp), without a branch per
+// value.
+template <typename Scalar>
+bool all_finite(const Scalar* p, int count) {
+  using L = Lanes<Scalar>;
+  constexpr int kK = L::kCount;
+  typename L::V acc{};
+  int i = 0;
+  for (; i + kK <= count; i += kK) {
+    const typename L::V v = L::load(p + i);
+    acc += v - v;
+  }
+  Scalar tail = Scalar(0);
+  for (; i < count; ++i)
+    tail += p[i] - p[i];
+  Scalar lanes[kK];
+  L::store(lanes, acc);
+  for (int k = 0; k < kK; ++k)
+    tail += lanes[k];
+  return tail == Scalar(0);
+}
+
 template <typename Scalar>
 constexpr Scalar clamp(Scalar v, Scalar lo, Scalar hi) {
   return v < lo ? lo : (v > hi ? hi : v);
@@ -76,6 +99,25 @@ bool gaussian_loglik(const Scalar (&A)[N][N], int n, const Scalar* mean, const S
   return finite(*out);
 }
 
+// sum[o] = the sum of rows[j][o] over j < count in order, for o < n; rows of R, whole vectors.
+template <int R, typename Scalar>
+void row_sum(const Scalar (*rows)[R], int count, int n, Scalar* sum) {
+  using L = Lanes<Scalar>;
+  using V = typename L::V;
+  constexpr int kK = L::kCount;
+  static_assert(R % kK == 0, "rows of whole vectors");
+  V acc[R / kK] = {};
+  for (int j = 0; j < count; ++j) {
+    for (int v = 0; v < R / kK; ++v)
+      acc[v] += L::load(rows[j] + v * kK);
+  }
+  Scalar all[R];
+  for (int v = 0; v < R / kK; ++v)
+    L::store(all + v * kK, acc[v]);
+  for (int o = 0; o < n; ++o)
+    sum[o] = all[o];
+}
+
 // rows[0..count) hold samples of n values and `mean` their sum: makes `mean` the mean, the rows
 // the deviations from it, and out = sum_j dev_j dev_j^T / (count - 1) + add (nothing added when
 // add is null). Row a of the sum a vector of columns b <= a at a time (rows are R long, R whole
@@ -95,23 +137,39 @@ void centred_covariance(Scalar (*rows)[R], int count, int n, Scalar* mean, const
     for (int o = 0; o < n; ++o)
       rows[j][o] -= mean[o];
   }
-  for (int a = 0; a < n; ++a) {
-    const int vectors = a / kK + 1;  // columns 0..a
-    V acc[R / kK];
-    for (int v = 0; v < vectors; ++v)
-      acc[v] = V{};
-    for (int j = 0; j < count; ++j) {
-      const V ra = L::splat(rows[j][a]);
-      for (int v = 0; v < vectors; ++v)
-        acc[v] += ra * L::load(rows[j] + v * kK);
+  // Rows a0 .. a0 + kGroup - 1 of the sum in one pass over the samples: each sample's vectors
+  // are loaded once for the group, and the group's sums are independent chains.
+  constexpr int kGroup = 3;
+  constexpr int kRowVectors = R / kK;
+  for (int a0 = 0; a0 < n; a0 += kGroup) {
+    V acc[kGroup][kRowVectors];
+    for (int g = 0; g < kGroup; ++g) {
+      for (int v = 0; v < kRowVectors; ++v)
+        acc[g][v] = V{};
     }
-    for (int v = 0; v < vectors; ++v) {
-      Scalar sums[kK];
-      L::store(sums, acc[v]);
-      for (int k = 0; k < kK && v * kK + k <= a; ++k) {
-        const int b = v * kK + k;
-        out[a][b] = add != nullptr ? sums[k] * inv_n1 + add[a][b] : sums[k] * inv_n1;
-        out[b][a] = out[a][b];
+    const int last = (a0 + kGroup < n ? a0 + kGroup : n) - 1;  // the group's last row
+    for (int j = 0; j < count; ++j) {
+      V row[kRowVectors];
+      for (int v = 0; v < kRowVectors; ++v)
+        row[v] = v <= last / kK ? L::load(rows[j] + v * kK) : V{};
+      for (int g = 0; g < kGroup; ++g) {
+        const int a = a0 + g;
+        if (a >= n) break;
+        const V ra = L::splat(rows[j][a]);
+        for (int v = 0; v <= a / kK; ++v)  // columns 0..a
+          acc[g][v] += ra * row[v];
+      }
+    }
+    for (int g = 0; g < kGroup && a0 + g < n; ++g) {
+      const int a = a0 + g;
+      for (int v = 0; v <= a / kK; ++v) {
+        Scalar sums[kK];
+        L::store(sums, acc[g][v]);
+        for (int k = 0; k < kK && v * kK + k <= a; ++k) {
+          const int b = v * kK + k;
+          out[a][b] = add != nullptr ? sums[k] * inv_n1 + add[a][b] : sums[k] * inv_n1;
+          out[b][a] = out[a][b];
+        }
       }
     }
   }

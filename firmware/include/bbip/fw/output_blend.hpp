@@ -51,15 +51,9 @@ class OutputBlend {
       at = clamp(at, Scalar(0), Scalar(1));
       Scalar phi[Shape::kMaxBasis];
       basis.at(sh, at, phi);
-      // Mean controlled weights, summed row by row (contiguous, vectorisable, serial over j).
-      Scalar* __restrict wm = wmean_;
-      for (int k = 0; k < nw; ++k)
-        wm[k] = Scalar(0);
-      for (int j = 0; j < n; ++j) {
-        const Scalar* __restrict w = ens.member(off + j) + first;
-        for (int k = 0; k < nw; ++k)
-          wm[k] += w[k];
-      }
+      // Mean controlled weights: each summed over the members in order.
+      const Scalar* wm = wmean_;
+      ens.column_sums(off, n, first, nw, wmean_);
       const Scalar p = posterior.probability(c);
       for (int d = 0; d < sh.controlled(); ++d) {
         Scalar acc = Scalar(0);

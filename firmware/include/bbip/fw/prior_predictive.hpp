@@ -16,6 +16,7 @@
 #include "bbip/fw/frame_lookahead.hpp"
 #include "bbip/fw/gaussian.hpp"
 #include "bbip/fw/lanes.hpp"
+#include "bbip/fw/member_dots.hpp"
 
 namespace bbip::fw {
 
@@ -38,19 +39,19 @@ class PriorPredictive {
     }
   }
 
-  // Class c's m_c, C_c and log-likelihood of the evidence frame of y. `member_basis(j)` gives
-  // the basis values at member j's phase (EnkfUpdate). False when the numbers are broken.
-  template <typename MemberBasis>
+  // Class c's m_c, C_c and log-likelihood of the evidence frame of y. `member_basis` holds the
+  // basis values at each member's phase, member j's value b at member_basis[b * stride + j]
+  // (EnkfUpdate). False when the numbers are broken.
   bool evaluate(const Shape& sh, int c, const blob::ModelView& view,
                 const Ensemble<Shape, Scalar>& ens, const Basis<Shape, Scalar>& basis,
-                const MemberBasis& member_basis, const FrameLookahead<Shape, Scalar>& ahead,
+                const Scalar* member_basis, int stride, const FrameLookahead<Shape, Scalar>& ahead,
                 const Scalar* y) {
+    using Q = MemberQuad<Scalar>;
+    using QV = typename Q::V;
     const int off = sh.offset(c);
     const int n = sh.members(c);
+    const int nb = sh.basis();
     const blob::ArrayView<float>& prior = view.ensemble[c];
-    Scalar sum[kDo];
-    for (int o = 0; o < sh.observed(); ++o)
-      sum[o] = Scalar(0);
     // The look-ahead's basis values are computed on every tick, also while its window fills
     // (after the start or a gap) and they go unused: the same work on every update tick.
     const Scalar span = ahead.span();
@@ -60,13 +61,36 @@ class PriorPredictive {
           const Scalar* x = ens.member(off + j);
           return clamp(x[kPhase] - span * x[kVelocity], Scalar(0), Scalar(1));
         },
-        past_);
-    for (int j = 0; j < n; ++j) {
-      const Scalar* phi = member_basis(off + j);
-      Scalar phi_ahead[kB];
-      ahead_basis(sh, ahead, phi, past_[j], phi_ahead);
-      demo_observation(sh, prior, j, ahead.ahead() ? phi_ahead : phi, D_[j], sum);
+        past_, kPastStride);
+    // Four members at a time (member_dots.hpp): the basis values that read each one's demo,
+    // then its demo's observed DoFs.
+    const Scalar g = ahead.gain();
+    const QV now_gain = {Scalar(1) + g, Scalar(1) + g, Scalar(1) + g, Scalar(1) + g};
+    const QV past_gain = {g, g, g, g};
+    const std::uint32_t first = static_cast<std::uint32_t>(blob::state::weight(0, 0, nb));
+    for (int j0 = 0; j0 < n; j0 += 4) {
+      const int count = n - j0 < 4 ? n - j0 : 4;
+      const unsigned char* rows[4];
+      for (int k = 0; k < 4; ++k)
+        rows[k] = prior.bytes(static_cast<std::uint32_t>(j0 + (k < count ? k : 0)), first);
+      QV phi[kB], d[kDo];
+      for (int b = 0; b < nb; ++b) {  // both always computed: the same work on every tick
+        QV now, past;
+        Q::load(member_basis + b * stride + off + j0, now);
+        Q::load(past_ + b * kPastStride + j0, past);
+        // The basis values that read a member's demo where the frame ahead reads the person:
+        // a straight line through the demo at the member's phase and k ticks before it, T ticks
+        // on: (1 + T / k) phi(phase) - (T / k) phi(phase - k x phase velocity) (`past`, clamped
+        // to [0, 1]). Demo observations are linear in the basis values, so this is the demo
+        // extrapolated.
+        const QV extrapolated = now_gain * now - past_gain * past;
+        phi[b] = ahead.ahead() ? extrapolated : now;
+      }
+      member_dots<Scalar, float>(sh.observed(), nb, rows, phi, d);
+      member_rows(sh.observed(), count, d, D_ + j0);
     }
+    Scalar sum[kDo];
+    row_sum(D_, n, sh.observed(), sum);
     const Scalar(*none)[kDo] = nullptr;                            // nothing added
     centred_covariance(D_, n, sh.observed(), sum, none, cov_[c]);  // sum becomes the mean
     Scalar Sm[kDo][kDo];
@@ -84,38 +108,14 @@ class PriorPredictive {
   const Scalar (&noise() const)[kDo][kDo] { return N_; }
 
  private:
-  // The basis values that read a member's demo where the frame ahead reads the person: a
-  // straight line through the demo at the member's phase and k ticks before it, T ticks on:
-  // (1 + T / k) phi(phase) - (T / k) phi(phase - k x phase velocity) (`past`, clamped to [0, 1]).
-  // Demo observations are linear in the basis values, so this is the demo extrapolated.
-  static void ahead_basis(const Shape& sh, const FrameLookahead<Shape, Scalar>& ahead,
-                          const Scalar* phi, const Scalar* past, Scalar* out) {
-    for (int b = 0; b < sh.basis(); ++b)
-      out[b] = (Scalar(1) + ahead.gain()) * phi[b] - ahead.gain() * past[b];
-  }
-
-  // Member j's training demo (its prior weights, read from the blob in place) at the basis values
-  // phi: its observed DoFs into row, and added to sum.
-  static void demo_observation(const Shape& sh, const blob::ArrayView<float>& prior, int j,
-                               const Scalar* phi, Scalar* row, Scalar* sum) {
-    float w0[kDo * kB];
-    const int nb = sh.basis();
-    prior.copy_row(static_cast<std::uint32_t>(j),
-                   static_cast<std::uint32_t>(blob::state::weight(0, 0, nb)),
-                   static_cast<std::uint32_t>(sh.observed() * nb), w0);
-    for (int o = 0; o < sh.observed(); ++o) {
-      Scalar acc = Scalar(0);
-      for (int b = 0; b < nb; ++b)
-        acc += phi[b] * static_cast<Scalar>(w0[o * nb + b]);
-      row[o] = acc;
-      sum[o] += acc;
-    }
-  }
+  // Whole vectors of members past the last, in the width of the vectors and of member_dots().
+  static constexpr int kPastStride =
+      Shape::kMaxClassMembers + (Lanes<Scalar>::kCount > 4 ? Lanes<Scalar>::kCount : 4);
 
   Scalar N_[kDo][kDo] = {};
   // The members' demo observations; rows of whole vectors (centred_covariance).
   Scalar D_[Shape::kMaxClassMembers][Lanes<Scalar>::padded(kDo)] = {};
-  Scalar past_[Shape::kMaxClassMembers][kB] = {};  // basis values k ticks before each member
+  Scalar past_[kB * kPastStride] = {};  // basis values k ticks before each member, b-major
   Scalar mean_[Shape::kMaxClasses][kDo] = {};
   Scalar cov_[Shape::kMaxClasses][kDo][kDo] = {};
   Scalar loglik_[Shape::kMaxClasses] = {};

@@ -36,22 +36,12 @@ class Rng {
     has_spare_ = false;
   }
 
-  std::uint32_t next() {
-    const std::uint32_t result = rotl(s_[1] * 5u, 7) * 9u;
-    const std::uint32_t t = s_[1] << 9;
-    s_[2] ^= s_[0];
-    s_[3] ^= s_[1];
-    s_[1] ^= s_[2];
-    s_[0] ^= s_[3];
-    s_[2] ^= t;
-    s_[3] = rotl(s_[3], 11);
-    return result;
-  }
+  std::uint32_t next() { return step(s_); }
 
   // Uniform in (0, 1]: k / 2^24 for k in [1, 2^24], exact in float and double.
   template <typename T>
   T uniform() {
-    return static_cast<T>((next() >> 8) + 1u) * T(5.9604644775390625e-8);
+    return to_uniform<T>(next());
   }
 
   // Standard normal deviate; Box-Muller yields two per pair of uniforms.
@@ -75,12 +65,20 @@ class Rng {
       has_spare_ = false;
     }
     const int pairs = (count - i + 1) / 2;
+    std::uint32_t s[4] = {s_[0], s_[1], s_[2], s_[3]};  // the state in registers while drawing
     for (int p0 = 0; p0 < pairs; p0 += kK) {
       T u1[kK], u2[kK];
-      for (int k = 0; k < kK; ++k) {
-        const bool used = p0 + k < pairs;  // the lanes past the last pair draw nothing
-        u1[k] = used ? uniform<T>() : T(1);
-        u2[k] = used ? uniform<T>() : T(0);
+      if (p0 + kK <= pairs) {
+        for (int k = 0; k < kK; ++k) {
+          u1[k] = to_uniform<T>(step(s));
+          u2[k] = to_uniform<T>(step(s));
+        }
+      } else {
+        for (int k = 0; k < kK; ++k) {
+          const bool used = p0 + k < pairs;  // the lanes past the last pair draw nothing
+          u1[k] = used ? to_uniform<T>(step(s)) : T(1);
+          u2[k] = used ? to_uniform<T>(step(s)) : T(0);
+        }
       }
       using V = typename L::V;
       const V r = detmath::sqrt(L::splat(T(-2)) * detmath::log(L::load(u1)));
@@ -90,6 +88,14 @@ class Rng {
       T zc[kK], zs[kK];
       L::store(zc, r * cos_a);
       L::store(zs, r * sin_a);
+      if (p0 + kK <= pairs && i + 2 * kK <= count) {
+        for (int k = 0; k < kK; ++k) {
+          out[i + 2 * k] = zc[k];
+          out[i + 2 * k + 1] = zs[k];
+        }
+        i += 2 * kK;
+        continue;
+      }
       for (int k = 0; k < kK && p0 + k < pairs; ++k) {
         out[i++] = zc[k];
         if (i < count) {
@@ -100,9 +106,28 @@ class Rng {
         }
       }
     }
+    for (int k = 0; k < 4; ++k)
+      s_[k] = s[k];
   }
 
  private:
+  // One xoshiro128** step of the state s.
+  static std::uint32_t step(std::uint32_t (&s)[4]) {
+    const std::uint32_t result = rotl(s[1] * 5u, 7) * 9u;
+    const std::uint32_t t = s[1] << 9;
+    s[2] ^= s[0];
+    s[3] ^= s[1];
+    s[1] ^= s[2];
+    s[0] ^= s[3];
+    s[2] ^= t;
+    s[3] = rotl(s[3], 11);
+    return result;
+  }
+  template <typename T>
+  static T to_uniform(std::uint32_t bits) {
+    return static_cast<T>((bits >> 8) + 1u) * T(5.9604644775390625e-8);
+  }
+
   static std::uint32_t rotl(std::uint32_t x, int k) { return (x << k) | (x >> (32 - k)); }
   std::uint32_t s_[4] = {};
   double spare_ = 0.0;

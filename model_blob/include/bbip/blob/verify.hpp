@@ -93,6 +93,11 @@ class ArrayView {
     std::memcpy(&v, data_ + static_cast<std::size_t>(i) * sizeof(T), sizeof(T));
     return v;
   }
+  // The bytes of element (r, c), for readers that memcpy several elements at once (the caller
+  // keeps them inside the row).
+  const std::uint8_t* bytes(std::uint32_t r, std::uint32_t c) const {
+    return data_ + (static_cast<std::size_t>(r) * cols_ + c) * sizeof(T);
+  }
   // n consecutive values of row r from column c (the caller keeps c + n <= cols).
   void copy_row(std::uint32_t r, std::uint32_t c, std::uint32_t n, T* out) const {
     std::memcpy(out, data_ + (static_cast<std::size_t>(r) * cols_ + c) * sizeof(T),
