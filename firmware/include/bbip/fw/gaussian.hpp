@@ -133,9 +133,12 @@ void centred_covariance(Scalar (*rows)[R], int count, int n, Scalar* mean, const
   const Scalar inv_n = Scalar(1) / static_cast<Scalar>(count);
   for (int o = 0; o < n; ++o)
     mean[o] *= inv_n;
+  Scalar padded_mean[R] = {};  // zero past n: the rows' padding stays as it is
+  for (int o = 0; o < n; ++o)
+    padded_mean[o] = mean[o];
   for (int j = 0; j < count; ++j) {
-    for (int o = 0; o < n; ++o)
-      rows[j][o] -= mean[o];
+    for (int v = 0; v < R / kK; ++v)
+      L::store(rows[j] + v * kK, L::load(rows[j] + v * kK) - L::load(padded_mean + v * kK));
   }
   // Rows a0 .. a0 + kGroup - 1 of the sum in one pass over the samples: each sample's vectors
   // are loaded once for the group, and the group's sums are independent chains.

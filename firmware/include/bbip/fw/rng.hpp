@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstring>
 
 #include "bbip/detmath.hpp"
 #include "bbip/fw/lanes.hpp"
@@ -66,23 +67,29 @@ class Rng {
     }
     const int pairs = (count - i + 1) / 2;
     std::uint32_t s[4] = {s_[0], s_[1], s_[2], s_[3]};  // the state in registers while drawing
+    using V = typename L::V;
+    using DL = detmath::detail::Lane<V>;
+    using I = typename DL::I;
     for (int p0 = 0; p0 < pairs; p0 += kK) {
-      T u1[kK], u2[kK];
+      I k1[kK], k2[kK];  // the uniforms' numerators k in [1, 2^24]
       if (p0 + kK <= pairs) {
         for (int k = 0; k < kK; ++k) {
-          u1[k] = to_uniform<T>(step(s));
-          u2[k] = to_uniform<T>(step(s));
+          k1[k] = numerator(step(s));
+          k2[k] = numerator(step(s));
         }
       } else {
         for (int k = 0; k < kK; ++k) {
           const bool used = p0 + k < pairs;  // the lanes past the last pair draw nothing
-          u1[k] = used ? to_uniform<T>(step(s)) : T(1);
-          u2[k] = used ? to_uniform<T>(step(s)) : T(0);
+          k1[k] = used ? numerator(step(s)) : I(1 << 24);
+          k2[k] = used ? numerator(step(s)) : I(0);
         }
       }
-      using V = typename L::V;
-      const V r = detmath::sqrt(L::splat(T(-2)) * detmath::log(L::load(u1)));
-      const V a = L::splat(T(6.283185307179586476925)) * L::load(u2);
+      typename DL::IV i1, i2;
+      std::memcpy(&i1, k1, sizeof i1);
+      std::memcpy(&i2, k2, sizeof i2);
+      const V scale = L::splat(T(5.9604644775390625e-8));  // 2^-24: u = k / 2^24, exact
+      const V r = detmath::sqrt(L::splat(T(-2)) * detmath::log(DL::to_real(i1) * scale));
+      const V a = L::splat(T(6.283185307179586476925)) * (DL::to_real(i2) * scale);
       V sin_a, cos_a;
       detmath::sincos(a, &sin_a, &cos_a);
       T zc[kK], zs[kK];
@@ -125,7 +132,11 @@ class Rng {
   }
   template <typename T>
   static T to_uniform(std::uint32_t bits) {
-    return static_cast<T>((bits >> 8) + 1u) * T(5.9604644775390625e-8);
+    return static_cast<T>(numerator(bits)) * T(5.9604644775390625e-8);
+  }
+  // k in [1, 2^24] from the top 24 bits: exact as a float, and signed (one conversion on x86).
+  static std::int32_t numerator(std::uint32_t bits) {
+    return static_cast<std::int32_t>((bits >> 8) + 1u);
   }
 
   static std::uint32_t rotl(std::uint32_t x, int k) { return (x << k) | (x >> (32 - k)); }
