@@ -3,8 +3,9 @@
 # (tick_benchmark, SSE2 on x86-64), the host's widest SIMD still bit-exact (tick_benchmark_wide,
 # -march=native), real fast math (tick_benchmark_fast) and the numpy anchor (bbip_numpy.py), each
 # at the paper's scale and, for the three builds, the default model's. Prints each build's median
-# and p99 tick, its median instructions per tick (the CPU's counter, where the kernel gives it),
-# its output hash (equal for builds that give the same bits), its filter's size and its speed as a
+# and p99 tick, its median instructions and CPU cycles per tick (the CPU's counters, where the
+# kernel gives them; cycles do not count the time a shared machine runs something else), its
+# output hash (equal for builds that give the same bits), its filter's size and its speed as a
 # ratio to the bit-exact build.
 #   tests/bench/side_by_side.sh [BIN_DIR] [SECONDS]
 set -eu
@@ -27,17 +28,18 @@ for b in ("tick_benchmark", "tick_benchmark_wide", "tick_benchmark_fast"):
 numpy = json.load(open(os.path.join(out, "numpy.json")))
 for scale in ("PaperScale", "DefaultModel"):
     base = rows[("tick_benchmark", scale)]["p50_us"]
-    print(f"{scale}: median / p99 per tick (us), instructions per tick, output hash, "
+    print(f"{scale}: median / p99 per tick (us), instructions and cycles per tick, output hash, "
           "filter bytes, speed vs bit-exact")
     for b, what in (("tick_benchmark", "bit-exact (default flags)"),
                     ("tick_benchmark_wide", "widest SIMD, bit-exact (-march=native)"),
                     ("tick_benchmark_fast", "fast math (-march=native -ffast-math)")):
         r = rows[(b, scale)]
         instr = f"{int(r['instr_p50']):,d}" if "instr_p50" in r else "-"
-        print(f"  {what:42s} {r['p50_us']:8.1f} / {r['p99_us']:8.1f}  {instr:>10s}  "
+        cycles = f"{int(r['cycles_p50']):,d}" if "cycles_p50" in r else "-"
+        print(f"  {what:42s} {r['p50_us']:8.1f} / {r['p99_us']:8.1f}  {instr:>10s}  {cycles:>10s}  "
               f"{int(r['out_hash32']):08x}  {int(r['sizeof_filter_bytes']):,d}  "
               f"{base / r['p50_us']:.2f} x")
     if scale == "PaperScale":
         print(f"  {'numpy anchor (float32, one thread)':42s} {numpy['p50_us']:8.1f} / "
-              f"{numpy['p99_us']:8.1f}  {'-':>10s}  {'-':8s}  {'-':>7s}  {base / numpy['p50_us']:.2f} x")
+              f"{numpy['p99_us']:8.1f}  {'-':>10s}  {'-':>10s}  {'-':8s}  {'-':>7s}  {base / numpy['p50_us']:.2f} x")
 EOF

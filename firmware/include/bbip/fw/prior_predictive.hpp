@@ -63,8 +63,14 @@ class PriorPredictive {
         },
         past_, kPastStride);
     // Four members at a time (member_dots.hpp): the basis values that read each one's demo,
-    // then its demo's observed DoFs.
-    const Scalar g = ahead.gain();
+    // then its demo's observed DoFs. The basis values that read a member's demo where the frame
+    // ahead reads the person: a straight line through the demo at the member's phase and k ticks
+    // before it, T ticks on: (1 + T / k) phi(phase) - (T / k) phi(phase - k x phase velocity)
+    // (`past`, clamped to [0, 1]). Demo observations are linear in the basis values, so this is
+    // the demo extrapolated. Until the look-ahead has its frames the gain is 0, and the same
+    // operations give phi(phase) exactly (1 x phi - 0 x past, past finite and >= 0): the same
+    // work on every update tick.
+    const Scalar g = ahead.ahead() ? ahead.gain() : Scalar(0);
     const QV now_gain = {Scalar(1) + g, Scalar(1) + g, Scalar(1) + g, Scalar(1) + g};
     const QV past_gain = {g, g, g, g};
     const std::uint32_t first = static_cast<std::uint32_t>(blob::state::weight(0, 0, nb));
@@ -74,17 +80,11 @@ class PriorPredictive {
       for (int k = 0; k < 4; ++k)
         rows[k] = prior.bytes(static_cast<std::uint32_t>(j0 + (k < count ? k : 0)), first);
       QV phi[kB], d[kDo];
-      for (int b = 0; b < nb; ++b) {  // both always computed: the same work on every tick
+      for (int b = 0; b < nb; ++b) {
         QV now, past;
         Q::load(member_basis + b * stride + off + j0, now);
         Q::load(past_ + b * kPastStride + j0, past);
-        // The basis values that read a member's demo where the frame ahead reads the person:
-        // a straight line through the demo at the member's phase and k ticks before it, T ticks
-        // on: (1 + T / k) phi(phase) - (T / k) phi(phase - k x phase velocity) (`past`, clamped
-        // to [0, 1]). Demo observations are linear in the basis values, so this is the demo
-        // extrapolated.
-        const QV extrapolated = now_gain * now - past_gain * past;
-        phi[b] = ahead.ahead() ? extrapolated : now;
+        phi[b] = now_gain * now - past_gain * past;
       }
       member_dots<Scalar, float>(sh.observed(), nb, rows, phi, d);
       member_rows(sh.observed(), count, d, D_ + j0);
