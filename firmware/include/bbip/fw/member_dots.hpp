@@ -66,8 +66,9 @@ void member_dots(int no, int nb, const unsigned char* const (&rows)[4],
     int b = 0;
     for (; b + 4 <= nb; b += 4) {
       V w[4];
+      const int at = (o * nb + b) * kW;  // bytes
       for (int k = 0; k < 4; ++k)
-        Q::template load_as<W>(rows[k] + (o * nb + b) * kW, w[k]);
+        Q::template load_as<W>(rows[k] + at, w[k]);
       Q::transpose(w);  // w[i]: the four members' weight b + i
       for (int i = 0; i < 4; ++i)
         acc += phi[b + i] * w[i];
