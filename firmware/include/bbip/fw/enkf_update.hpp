@@ -25,8 +25,8 @@ class EnkfUpdate {
   static constexpr int kStride = Ensemble<Shape, Scalar>::kStride;
   static constexpr int kBlock = 32;  // members per block of the cross-covariance
   // SSE2 broadcasts a float in two instructions, so the cross-covariance broadcasts a block's HA
-  // entries once into hb_; AVX and NEON broadcast from memory inside the multiply or in one
-  // instruction, and there a buffer only fills the L1 cache (measured: docs/performance.md).
+  // entries once into hb_. AVX and NEON broadcast from memory in one instruction (AVX-512 inside
+  // the multiply), so they read H_ directly and keep hb_ out of the cache.
 #if defined(__SSE2__) && !defined(__AVX__)
   static constexpr bool kBroadcastBlock = true;
 #else
@@ -81,13 +81,15 @@ class EnkfUpdate {
     return true;
   }
 
+  // The row length of the basis values: whole vectors of members past the last, in the width of
+  // the vectors and of member_dots().
+  static constexpr int kPhiStride = Shape::kMaxMembers + (kLanes > 4 ? kLanes : 4);
+
   // Basis values at each member's phase (predict_observations()): member j's value b at
   // member_basis()[b * kPhiStride + j].
   const Scalar* member_basis() const {
     return phi_;
   }
-  // Whole vectors of members past the last, in the width of the vectors and of member_dots().
-  static constexpr int kPhiStride = Shape::kMaxMembers + (kLanes > 4 ? kLanes : 4);
   const Scalar (&measurement_noise() const)[kDo][kDo] {
     return R_;
   }
