@@ -266,18 +266,23 @@ def scenario_hug(frames, ticks, a):
         f"sync_hz={rate:.3f} frames={len(frames)}")
 
 
-def check_speeds(frames, a):
+def check_speeds(frames, a, after_gaps=()):
     """What each drive latched at each SYNC (the last RPDO before it): between two SYNCs, no
-    drive's target moves faster than its joint's limit (one count of rounding)."""
+    drive's target moves faster than its joint's limit (one count of rounding). `after_gaps`:
+    the times of SYNCs that follow a gap in the capture, where the firmware ticked but the log
+    holds none of its frames; what the drives latched in the gap is not in the log, so no step
+    is compared across it."""
     cpr = a.counts_per_rev / 6.283185307179586
     limits = joint_speed_limits(a)
     last, latched = {}, {}
     worst = 0.0
-    for _, name, fid, raw, _ in frames:
+    for t, name, fid, raw, _ in frames:
         if name.startswith("RPDO1_"):
             node = fid - 0x200
             last[node] = raw[f"RPDO{node}_TargetPosition"]
         elif fid == SYNC and name == "SYNC":
+            if t in after_gaps:  # the RPDOs before the gap's end are not what was latched
+                last, latched = {}, {}
             for node, target in last.items():
                 if node in latched:
                     step = max(abs(target - latched[node]) - 1, 0) / cpr * TICK_HZ
@@ -467,7 +472,16 @@ def scenario_bus_down(frames, ticks, a):
           "quick stop to every drive while in fault")
     if len(starts) == 2:
         hugging_throughout(ticks[starts[1] - 1:])
-    check_speeds(frames, a)
+    # candump exits when the interface goes down and drops what it had not yet written; the
+    # second one starts after the interface is back. So the log misses ticks on both sides of
+    # the time the interface was down, ticks in which the drives latched targets the log does
+    # not hold (measured: 48 ticks beyond the 60 of the 0.5 s down, 5 to 11 of them before it).
+    # (A missed deadline skips a tick too: the firmware sent nothing then, and the check holds
+    # across it.)
+    gaps = [(p, t) for p, t in zip(ticks, ticks[1:]) if t["index"] - p["index"] > 30]
+    check(len(gaps) == 1, f"one gap of more than 30 ticks in the capture: the interface down "
+          f"({', '.join(str(t['index'] - p['index']) for p, t in gaps)} ticks)")
+    check_speeds(frames, a, after_gaps={t["t_sync"] for _, t in gaps})
 
 
 def scenario_spoof(frames, ticks, a):
