@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Every test: set up, then build and run ctest in the release, aarch64 (cross, tests under
 # qemu-aarch64), cortex-m7 (cross, test images under qemu-system-arm; both run the release
-# build's bbip-codegen), asan (ASan+UBSan) and fuzz (clang 14 libFuzzer targets, 60 s each)
+# build's bbip-codegen), asan (ASan+UBSan) and fuzz (clang 14 libFuzzer targets, 20 s each)
 # presets.
 # A skipped test fails the run unless it says why it cannot run here (scripts/check_skips.py).
 set -euo pipefail

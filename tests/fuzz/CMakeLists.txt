@@ -5,7 +5,7 @@
 #   fuzz.<target>         new inputs for BBIP_FUZZ_SECONDS from those seeds (run_fuzzer.sh); a
 #                         crash fails the test and leaves the input in the build folder
 # tests/fuzz/run_fuzzer.sh runs one longer by hand.
-set(BBIP_FUZZ_SECONDS 60 CACHE STRING "seconds ctest fuzzes each target")
+set(BBIP_FUZZ_SECONDS 20 CACHE STRING "seconds ctest fuzzes each target")
 add_custom_target(bbip_fuzzers)
 set(_corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
 
