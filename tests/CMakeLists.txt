@@ -7,6 +7,35 @@ endif()
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# bbip_gtest_tests(<gtest binary> LABELS <labels...>): its tests as ctests. In the plain presets
+# each test is one ctest (gtest_discover_tests), its skips counted one by one (check_skips.py).
+# Under the sanitizers each binary is one ctest, its tests in one process: they then share the
+# binary's one-time setups (a simulated dataset, a trained model), which dominate a sanitized
+# run, and the preset's GTEST_FILTER leaves out what it cannot afford.
+# LOCK: a ctest resource lock its tests hold (bus_timing for tests that use both cores, below).
+function(bbip_gtest_tests target)
+  cmake_parse_arguments(T "" "LOCK" "LABELS" ${ARGN})
+  set(_lock "")
+  if(T_LOCK)
+    set(_lock " RESOURCE_LOCK ${T_LOCK}")
+  endif()
+  if(BBIP_SANITIZE)
+    add_test(NAME ${target} COMMAND ${target})
+    set_tests_properties(${target} PROPERTIES LABELS "${T_LABELS}")
+    if(T_LOCK)
+      set_tests_properties(${target} PROPERTIES RESOURCE_LOCK ${T_LOCK})
+    endif()
+    return()
+  endif()
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60)
+  # The labels are set on the discovered tests by a file ctest reads after them:
+  # gtest_discover_tests' PROPERTIES would split a list of several labels.
+  file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/${target}_labels.cmake"
+    "if(${target}_TESTS)\n  set_tests_properties(\${${target}_TESTS} PROPERTIES LABELS \"${T_LABELS}\"${_lock})\nendif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
+    "${CMAKE_CURRENT_BINARY_DIR}/${target}_labels.cmake")
+endfunction()
+
 # Tests that read another test's output name it as a ctest fixture (FIXTURES_SETUP /
 # FIXTURES_REQUIRED), never by DEPENDS alone: `ctest -L <label>` and `ctest -R <name>` then run
 # the setup first in a fresh build folder, and every setup removes its old output before writing
@@ -20,7 +49,7 @@ set(BBIP_CLI ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 # (-DBBIP_BUILD_HOST_TOOLS=OFF, test architecture.firmware_only_build).
 add_executable(detmath_test firmware/detmath_test.cpp)
 target_link_libraries(detmath_test PRIVATE bbip_firmware bbip_warnings GTest::gtest_main)
-gtest_discover_tests(detmath_test PROPERTIES LABELS kinematics DISCOVERY_TIMEOUT 60)
+bbip_gtest_tests(detmath_test LABELS kinematics)
 # The no-heap proof replaces malloc and operator new; sanitizers bring their own allocator, so it
 # runs in the plain presets (release, debug), which is what ships.
 if(NOT BBIP_SANITIZE)
@@ -30,13 +59,13 @@ if(NOT BBIP_SANITIZE)
   target_compile_options(alloc_test PRIVATE -Wno-mismatched-new-delete)
   set_source_files_properties(firmware/counting_allocator.cpp PROPERTIES
     COMPILE_OPTIONS -Wno-mismatched-new-delete)
-  gtest_discover_tests(alloc_test PROPERTIES LABELS runtime DISCOVERY_TIMEOUT 60)
+  bbip_gtest_tests(alloc_test LABELS runtime)
 endif()
 
 # Issue 22: the HAL's portable backends (the candump format, the replay port, the in-process bus).
 add_executable(hal_test firmware/hal_test.cpp)
 target_link_libraries(hal_test PRIVATE bbip_hal_host bbip_warnings GTest::gtest_main)
-gtest_discover_tests(hal_test PROPERTIES LABELS can DISCOVERY_TIMEOUT 60)
+bbip_gtest_tests(hal_test LABELS can)
 
 # The golden replay's hash, the same on every target (x86-64 here, aarch64 under qemu): the
 # firmware's output is bit-identical across them (DESIGN.md section 5).
@@ -113,21 +142,15 @@ endif()
 
 find_package(orocos_kdl REQUIRED)
 
-# bbip_add_gtest(<name> LABELS <labels...> SOURCES <files...> [LIBS <libs...>])
+# bbip_add_gtest(<name> LABELS <labels...> SOURCES <files...> [LIBS <libs...>] [LOCK <lock>])
 function(bbip_add_gtest name)
-  cmake_parse_arguments(T "" "" "LABELS;SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "LOCK" "LABELS;SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE bbip_host bbip_warnings GTest::gtest_main ${T_LIBS})
   target_compile_definitions(${name} PRIVATE
     BBIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     BBIP_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
-  # The labels are set on the discovered tests by a file ctest reads after them:
-  # gtest_discover_tests' PROPERTIES would split a list of several labels.
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
-  file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake"
-    "if(${name}_TESTS)\n  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${T_LABELS}\")\nendif()\n")
-  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
-    "${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake")
+  bbip_gtest_tests(${name} LABELS ${T_LABELS} LOCK ${T_LOCK})
 endfunction()
 
 bbip_add_gtest(kinematics_test LABELS kinematics SOURCES firmware/kinematics_test.cpp)
@@ -171,7 +194,9 @@ bbip_add_gtest(dataset_test LABELS dataset SOURCES host_tools/dataset_test.cpp)
 # Issue 22 on a real kernel: each bus scenario boots user-mode Linux with SocketCAN and vcan
 # (tests/can/uml.sh; DESIGN.md section 5) and runs the drive simulator, the board application
 # and the mocap player with candump capturing the bus, then check_bus.py decodes the log with
-# the DBC. They time the bus at 120 Hz, so they run alone (RUN_SERIAL); in the plain presets only
+# the DBC. They time the bus at 120 Hz: each holds the resource lock bus_timing, as does every
+# test that uses both cores, so a guest shares this 2-core machine with at most one single-threaded
+# test (beside a core-long busy loop the hug and flood scenarios overran no tick); in the plain presets only
 # (ASan's shadow memory does not map inside the 512 MiB guest). A run on a starved machine is
 # repeated (run_scenario.sh, at most three runs of about a minute each): hence the timeout.
 # The DBC against the protocol's encoders: one frame of each kind, decoded with canmatrix.
@@ -187,7 +212,8 @@ if(NOT BBIP_SANITIZE)
     add_test(NAME can.bus_${scenario}
       COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/can/run_scenario.sh ${scenario}
               ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/can/${scenario})
-    set_tests_properties(can.bus_${scenario} PROPERTIES LABELS can RUN_SERIAL TRUE TIMEOUT 600)
+    set_tests_properties(can.bus_${scenario} PROPERTIES LABELS can RESOURCE_LOCK bus_timing
+      TIMEOUT 600)
   endforeach()
   # Issue 25's faults on the kernel: a spoofed mocap sender, a flood of foreign frames, drives
   # rebooting mid-hug, the interface down and up again.
@@ -344,14 +370,14 @@ bbip_add_model(bbip_model_toy ${_toy}/toy.blob toy)
 add_executable(tiny_model_test firmware/tiny_model_test.cpp)
 target_link_libraries(tiny_model_test PRIVATE bbip_host bbip_model_toy bbip_warnings GTest::gtest_main)
 target_compile_definitions(tiny_model_test PRIVATE BBIP_TOY_DATASET="${_toy}/ds")
-gtest_discover_tests(tiny_model_test PROPERTIES LABELS runtime DISCOVERY_TIMEOUT 60)
+bbip_gtest_tests(tiny_model_test LABELS runtime)
 # The exact-size controller and the replay's capacity shape agree bit for bit (three models).
 add_executable(shape_test firmware/shape_test.cpp)
 target_link_libraries(shape_test PRIVATE bbip_replay bbip_model_hug_default bbip_model_hug_default_bip
   bbip_model_toy bbip_warnings GTest::gtest_main)
 target_compile_definitions(shape_test PRIVATE BBIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   BBIP_TOY_DATASET="${_toy}/ds")
-gtest_discover_tests(shape_test PROPERTIES LABELS architecture DISCOVERY_TIMEOUT 60)
+bbip_gtest_tests(shape_test LABELS architecture)
 # Golden replay (PX4's change indicator): the committed switching demo through the committed
 # default model must give the committed predictions to the last bit. After an intended change:
 #   build/release/bin/bbip replay --model codegen/models/hug_default.blob \
@@ -430,16 +456,24 @@ set_tests_properties(data.eval_test_dir_trains_on_every_demo PROPERTIES LABELS "
 add_test(NAME data.eval_tune_trains_with_what_it_chose
   COMMAND ${BBIP_CLI}/eval_tune.sh $<TARGET_FILE:bbip> ${BBIP_EXPECT_RUN}
           $<TARGET_FILE:make_toy_dataset> ${_eval}/tune)
+# bbip tune runs its folds in parallel: it holds bus_timing (see the can tests).
 set_tests_properties(data.eval_tune_trains_with_what_it_chose PROPERTIES LABELS "data;eval"
-  TIMEOUT 600)
+  TIMEOUT 600 RESOURCE_LOCK bus_timing)
 # Time, not frames: any frame rate, jitter and gaps replay at the model's tick rate; the same hugs
 # at 30, 40, 60 and 120 Hz give the same errors.
 bbip_add_gtest(rate_test LABELS data SOURCES host_tools/rate_test.cpp LIBS bbip_eval)
 bbip_add_gtest(outliers_test LABELS data SOURCES host_tools/outliers_test.cpp)
-bbip_add_gtest(tune_test LABELS data SOURCES host_tools/tune_test.cpp LIBS bbip_eval)
+bbip_add_gtest(tune_test LABELS data SOURCES host_tools/tune_test.cpp LIBS bbip_eval
+  LOCK bus_timing)
+# Under the sanitizers the lowest rate and the reference only: the code is the same at 40 and 60.
+if(BBIP_SANITIZE)
+  set(_rates "30 120")
+else()
+  set(_rates "30 40 60 120")
+endif()
 add_test(NAME data.same_hugs_at_any_rate
   COMMAND ${BBIP_CLI}/rates.sh $<TARGET_FILE:bbip> ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_rates.py
-          ${_eval}/rates)
+          ${_eval}/rates ${_rates})
 set_tests_properties(data.same_hugs_at_any_rate PROPERTIES LABELS data TIMEOUT 900)
 set_tests_properties(eval.reduced_hug PROPERTIES FIXTURES_SETUP reduced_hug)
 # Bad input to the evaluator: a --test-dir with a non-finite value fails with the located message
@@ -489,13 +523,15 @@ function(bbip_honesty_gtest name target filter)
             -- $<TARGET_FILE:${target}> --gtest_filter=${filter})
   set_tests_properties(honesty.${name} PROPERTIES LABELS honesty)
 endfunction()
-bbip_honesty_gtest(fk_vs_kdl_committed_robot kinematics_test
-  Kinematics.MatchesKdlOnCommittedRobotRandomJoints)
-bbip_honesty_gtest(float_vs_double filter_test Runtime.DoublePrecisionInstantiationAgreesWithFloat)
-bbip_honesty_gtest(arms_two_cm_apart synth_test Synth.WithinJointLimitsAndArmsApart)
-bbip_honesty_gtest(truth_file_lists_glitches synth_test Synth.TruthFileListsEveryGlitchWhereItIs)
-bbip_honesty_gtest(outlier_rule_drops_glitches_only train_test Train.InjectedGlitchesAreDropped)
+# In the sanitizer presets they run with their whole binaries (bbip_gtest_tests), not again.
 if(NOT BBIP_SANITIZE)
+  bbip_honesty_gtest(fk_vs_kdl_committed_robot kinematics_test
+    Kinematics.MatchesKdlOnCommittedRobotRandomJoints)
+  bbip_honesty_gtest(float_vs_double filter_test
+    Runtime.DoublePrecisionInstantiationAgreesWithFloat)
+  bbip_honesty_gtest(arms_two_cm_apart synth_test Synth.WithinJointLimitsAndArmsApart)
+  bbip_honesty_gtest(truth_file_lists_glitches synth_test Synth.TruthFileListsEveryGlitchWhereItIs)
+  bbip_honesty_gtest(outlier_rule_drops_glitches_only train_test Train.InjectedGlitchesAreDropped)
   bbip_honesty_gtest(alloc_counter_sees_every_allocator alloc_test
     NoHeap.TheCounterSeesEveryAllocator)
 endif()
@@ -525,14 +561,15 @@ set_tests_properties(honesty.test_properties honesty.skip_check PROPERTIES LABEL
 if(NOT BBIP_SANITIZE)
   add_test(NAME honesty.doc_numbers
     COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/doc_numbers.py --build ${CMAKE_BINARY_DIR})
-  # It runs the main job, whose bus hug times the guest at 120 Hz: alone, as the can tests.
-  set_tests_properties(honesty.doc_numbers PROPERTIES LABELS honesty TIMEOUT 900 RUN_SERIAL TRUE)
+  # It runs the main job, whose bus hug times the guest at 120 Hz: it holds the can tests' lock.
+  set_tests_properties(honesty.doc_numbers PROPERTIES LABELS honesty TIMEOUT 900
+    RESOURCE_LOCK bus_timing)
 endif()
 
 # Architecture (issue 19). A firmware-only build stands alone: -DBBIP_BUILD_HOST_TOOLS=OFF
-# configures and builds the firmware, the default model's image and the firmware's tests, and
-# runs those; code generation runs this build's bbip-codegen by path (BBIP_CODEGEN), as a cross
-# build will, so the firmware-only build compiles no code generator and no host tool.
+# configures without the host tools and builds the board application and the replay harness;
+# code generation runs this build's bbip-codegen by path (BBIP_CODEGEN), as a cross build does.
+# The firmware's tests in a firmware-only build run in the aarch64 and cortex-m7 presets.
 if(NOT BBIP_SANITIZE)
   add_test(NAME architecture.firmware_only_build
     COMMAND ${BBIP_CLI}/firmware_only_build.sh ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/firmware_only
