@@ -87,9 +87,9 @@ class Rng {
       typename DL::IV i1, i2;
       std::memcpy(&i1, k1, sizeof i1);
       std::memcpy(&i2, k2, sizeof i2);
-      const V scale = L::splat(T(5.9604644775390625e-8));  // 2^-24: u = k / 2^24, exact
+      const V scale = L::splat(T(kUniformStep));
       const V r = detmath::sqrt(L::splat(T(-2)) * detmath::log(DL::to_real(i1) * scale));
-      const V a = L::splat(T(6.283185307179586476925)) * (DL::to_real(i2) * scale);
+      const V a = L::splat(T(kTwoPi)) * (DL::to_real(i2) * scale);
       V sin_a, cos_a;
       detmath::sincos(a, &sin_a, &cos_a);
       T zc[kK], zs[kK];
@@ -118,6 +118,9 @@ class Rng {
   }
 
  private:
+  static constexpr double kUniformStep = 0x1p-24;  // u = k / 2^24, exact in float and double
+  static constexpr double kTwoPi = 6.283185307179586476925;
+
   // One xoshiro128** step of the state s.
   static std::uint32_t step(std::uint32_t (&s)[4]) {
     const std::uint32_t result = rotl(s[1] * 5u, 7) * 9u;
@@ -132,7 +135,7 @@ class Rng {
   }
   template <typename T>
   static T to_uniform(std::uint32_t bits) {
-    return static_cast<T>(numerator(bits)) * T(5.9604644775390625e-8);
+    return static_cast<T>(numerator(bits)) * T(kUniformStep);
   }
   // k in [1, 2^24] from the top 24 bits: exact as a float, and signed (one conversion on x86).
   static std::int32_t numerator(std::uint32_t bits) {
