@@ -195,10 +195,11 @@ bbip_add_gtest(dataset_test LABELS dataset SOURCES host_tools/dataset_test.cpp)
 # (tests/can/uml.sh; DESIGN.md section 5) and runs the drive simulator, the board application
 # and the mocap player with candump capturing the bus, then check_bus.py decodes the log with
 # the DBC. They time the bus at 120 Hz: each holds the resource lock bus_timing, as does every
-# test that uses both cores, so a guest shares this 2-core machine with at most one single-threaded
-# test (beside a core-long busy loop the hug and flood scenarios overran no tick); in the plain presets only
-# (ASan's shadow memory does not map inside the 512 MiB guest). A run on a starved machine is
-# repeated (run_scenario.sh, at most three runs of about a minute each): hence the timeout.
+# test that uses both cores, so a guest shares this 2-core machine with at most one
+# single-threaded test (beside a busy loop on the other core, the hug and flood scenarios overran
+# no tick). In the plain presets only (ASan's shadow memory does not map inside the 512 MiB
+# guest). A run on a starved machine is repeated (run_scenario.sh, at most three runs of about a
+# minute each): hence the timeout.
 # The DBC against the protocol's encoders: one frame of each kind, decoded with canmatrix.
 add_executable(protocol_frames firmware/protocol_frames.cpp)
 target_link_libraries(protocol_frames PRIVATE bbip_board bbip_warnings)
