@@ -76,20 +76,35 @@ add_test(NAME runtime.golden_hash
           ${PROJECT_SOURCE_DIR}/tests/golden/golden_replay.hash)
 set_tests_properties(runtime.golden_hash PROPERTIES LABELS "runtime;timing")
 # The same replay with the firmware built for the host's widest SIMD (-march=native: 64-byte
-# vectors with AVX-512, bbip/fw/lanes.hpp): wider vectors, the same operations, the same hash.
+# vectors with AVX-512, bbip/fw/lanes.hpp) and for AVX2 (x86-64-v3: 32-byte vectors, skipped on a
+# CPU without AVX2): wider vectors, the same operations, the same hash.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND NOT BBIP_SANITIZE)
-  add_library(bbip_firmware_default_wide STATIC ${PROJECT_SOURCE_DIR}/firmware/src/default_filter.cpp)
-  target_link_libraries(bbip_firmware_default_wide PUBLIC bbip_firmware bbip_model_hug_default
-    PRIVATE bbip_warnings bbip_firmware_flags)
-  add_executable(golden_hash_wide firmware/golden_hash.cpp)
-  target_link_libraries(golden_hash_wide PRIVATE bbip_firmware_default_wide bbip_warnings)
+  foreach(width wide avx2)
+    add_library(bbip_firmware_default_${width} STATIC
+      ${PROJECT_SOURCE_DIR}/firmware/src/default_filter.cpp)
+    target_link_libraries(bbip_firmware_default_${width} PUBLIC bbip_firmware
+      bbip_model_hug_default PRIVATE bbip_warnings bbip_firmware_flags)
+    add_executable(golden_hash_${width} firmware/golden_hash.cpp)
+    target_link_libraries(golden_hash_${width} PRIVATE bbip_firmware_default_${width}
+      bbip_warnings)
+  endforeach()
   foreach(t bbip_firmware_default_wide golden_hash_wide)
     target_compile_options(${t} PRIVATE -march=native)
+  endforeach()
+  foreach(t bbip_firmware_default_avx2 golden_hash_avx2)
+    target_compile_options(${t} PRIVATE -march=x86-64-v3)
   endforeach()
   add_test(NAME runtime.golden_hash_wide_simd
     COMMAND golden_hash_wide ${PROJECT_SOURCE_DIR}/tests/golden/left_high_to_right_high_s01_d01.csv
             ${PROJECT_SOURCE_DIR}/tests/golden/golden_replay.hash)
-  set_tests_properties(runtime.golden_hash_wide_simd PROPERTIES LABELS "runtime;timing")
+  add_test(NAME runtime.golden_hash_avx2
+    COMMAND sh -c "grep -qw avx2 /proc/cpuinfo || exit 77; exec \"$@\"" golden_hash_avx2
+            $<TARGET_FILE:golden_hash_avx2>
+            ${PROJECT_SOURCE_DIR}/tests/golden/left_high_to_right_high_s01_d01.csv
+            ${PROJECT_SOURCE_DIR}/tests/golden/golden_replay.hash)
+  set_tests_properties(runtime.golden_hash_wide_simd runtime.golden_hash_avx2 PROPERTIES
+    LABELS "runtime;timing")
+  set_tests_properties(runtime.golden_hash_avx2 PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
 # The firmware library must not reference any allocator: nm over the default firmware filter,
@@ -328,20 +343,22 @@ if(NOT BBIP_SANITIZE)
             ${PROJECT_SOURCE_DIR}/tests/golden/tick_instructions.txt)
   set_tests_properties(timing.tick_instructions_control PROPERTIES LABELS "timing;honesty"
     FIXTURES_REQUIRED tick_cost)
-  # The same code vectorised for this machine (-march=native, Eigen's SIMD), for comparison. The
-  # floating-point policy's -ffp-contract=off -fno-fast-math come after these options and win.
   # The same benchmark for the host's widest SIMD, bit-exact (the policy's flags still apply:
   # the vectors are wider, the operations the same), and with fast math for real: the flags are
   # the source file's own (tick_benchmark_fast.cpp includes tick_benchmark.cpp), which come after
   # the policy's on the command line. tests/bench/side_by_side.sh runs all three.
+  # tick_benchmark_avx2 is bit-exact at AVX2's width (x86-64-v3), the widest that valgrind 3.19
+  # runs: callgrind counts its instructions where the CPU's counters are not available.
   add_executable(tick_benchmark_wide bench/tick_benchmark.cpp)
+  add_executable(tick_benchmark_avx2 bench/tick_benchmark.cpp)
   add_executable(tick_benchmark_fast bench/tick_benchmark_fast.cpp)
-  foreach(t tick_benchmark_wide tick_benchmark_fast)
+  foreach(t tick_benchmark_wide tick_benchmark_avx2 tick_benchmark_fast)
     target_link_libraries(${t} PRIVATE bbip_bench_paper_blob bbip_warnings benchmark::benchmark)
     target_compile_definitions(${t} PRIVATE BBIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bench)
   endforeach()
   target_compile_options(tick_benchmark_wide PRIVATE -march=native)
+  target_compile_options(tick_benchmark_avx2 PRIVATE -march=x86-64-v3)
   set_source_files_properties(bench/tick_benchmark_fast.cpp PROPERTIES
     COMPILE_OPTIONS "-march=native;-ffast-math;-ffp-contract=fast;-UEIGEN_DONT_VECTORIZE")
 endif()
