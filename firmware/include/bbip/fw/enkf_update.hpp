@@ -32,6 +32,10 @@ class EnkfUpdate {
 #else
   static constexpr bool kBroadcastBlock = false;
 #endif
+  // The gains go a vector of members at a time. Where the vector is a block of member_dots.hpp
+  // (four lanes or more), their inputs and outputs cross between the members' rows and the lanes
+  // through its transposes; else (one or two lanes) lane by lane.
+  static constexpr bool kGainBlocks = kLanes == kMemberLanes<Scalar>;
 
  public:
   void load(const Shape& sh, const blob::ModelView& view) {
@@ -56,22 +60,23 @@ class EnkfUpdate {
       Scalar* hmean = hmean_[c];
       basis.at_members(
           sh, n, [&](int j) { return ens.member(off + j)[kPhase]; }, phi_ + off, kPhiStride);
-      // h(x_j), four members at a time (member_dots.hpp), then their sum over the members in
-      // order, a row of observations at a time.
-      using Q = MemberQuad<Scalar>;
-      for (int j0 = 0; j0 < n; j0 += 4) {
-        const int count = n - j0 < 4 ? n - j0 : 4;
-        const unsigned char* rows[4];
-        for (int k = 0; k < 4; ++k) {
+      // h(x_j), a block of members at a time (member_dots.hpp), then their sum over the members
+      // in order, a row of observations at a time.
+      using B = MemberBlock<Scalar>;
+      constexpr int kK = B::kMembers;
+      for (int j0 = 0; j0 < n; j0 += kK) {
+        const int count = n - j0 < kK ? n - j0 : kK;
+        const unsigned char* rows[kK];
+        for (int k = 0; k < kK; ++k) {
           const Scalar* x = ens.member(off + j0 + (k < count ? k : 0));
           rows[k] =
               reinterpret_cast<const unsigned char*>(x + blob::state::weight(0, 0, sh.basis()));
         }
-        typename Q::V phi[Shape::kMaxBasis], h[kDo];
+        typename B::V phi[Shape::kMaxBasis], h[kDo];
         for (int b = 0; b < sh.basis(); ++b)
-          Q::load(phi_ + b * kPhiStride + off + j0, phi[b]);
+          B::load(phi_ + b * kPhiStride + off + j0, phi[b]);
         member_dots<Scalar, Scalar>(sh.observed(), sh.basis(), rows, phi, h);
-        member_rows(sh.observed(), count, h, H_ + off + j0);
+        member_rows<Scalar>(sh.observed(), count, h, H_[off + j0], L::padded(kDo));
       }
       row_sum(H_ + off, n, sh.observed(), hmean);
       Scalar Sm[kDo][kDo];
@@ -83,7 +88,7 @@ class EnkfUpdate {
 
   // The row length of the basis values: whole vectors of members past the last, in the width of
   // the vectors and of member_dots().
-  static constexpr int kPhiStride = Shape::kMaxMembers + (kLanes > 4 ? kLanes : 4);
+  static constexpr int kPhiStride = Shape::kMaxMembers + kMemberLanes<Scalar>;
 
   // Basis values at each member's phase (predict_observations()): member j's value b at
   // member_basis()[b * kPhiStride + j].
@@ -142,8 +147,8 @@ class EnkfUpdate {
     }
     // Per member: g_j = p S^-1 (y + e_j - h_j) / (n - 1), then x_j += P^T g_j. The gains of a
     // vector of members at a time, each lane one member's operations in their order (the lanes
-    // past the last member compute with zeros and are not kept); e_j are member j's next
-    // observed() normal draws.
+    // past the last member compute with the block's first member or zeros, and are not kept);
+    // e_j are member j's next observed() normal draws.
     // The class's n x observed() draws, member by member, into G_'s rows (each read before the
     // gains overwrite it).
     rng.normals(G_, n * no);
@@ -155,14 +160,25 @@ class EnkfUpdate {
     for (int j0 = 0; j0 < n; j0 += kLanes) {
       const int count = n - j0 < kLanes ? n - j0 : kLanes;
       V e[kDo], h[kDo], g[kDo];
-      for (int o = 0; o < no; ++o) {
-        Scalar ek[kLanes], hk[kLanes];
+      if constexpr (kGainBlocks) {  // the members' draws and h through 4 x 4 transposes
+        const unsigned char *er[kLanes], *hr[kLanes];
         for (int k = 0; k < kLanes; ++k) {
-          ek[k] = k < count ? G_[(j0 + k) * kDo + o] : Scalar(0);
-          hk[k] = k < count ? H_[off + j0 + k][o] : Scalar(0);
+          const int j = j0 + (k < count ? k : 0);  // lanes past the last: not kept
+          er[k] = reinterpret_cast<const unsigned char*>(G_ + j * kDo);
+          hr[k] = reinterpret_cast<const unsigned char*>(H_[off + j]);
         }
-        e[o] = L::load(ek);
-        h[o] = L::load(hk);
+        member_columns<Scalar>(no, er, e);
+        member_columns<Scalar>(no, hr, h);
+      } else {
+        for (int o = 0; o < no; ++o) {
+          Scalar ek[kLanes], hk[kLanes];
+          for (int k = 0; k < kLanes; ++k) {
+            ek[k] = k < count ? G_[(j0 + k) * kDo + o] : Scalar(0);
+            hk[k] = k < count ? H_[off + j0 + k][o] : Scalar(0);
+          }
+          e[o] = L::load(ek);
+          h[o] = L::load(hk);
+        }
       }
       for (int o = 0; o < no; ++o) {
         V pert = V{};
@@ -181,38 +197,64 @@ class EnkfUpdate {
           acc -= L::splat(Ls[m][o]) * g[m];
         g[o] = acc / L::splat(Ls[o][o]);
       }
-      for (int o = 0; o < no; ++o) {
-        Scalar gk[kLanes];
-        L::store(gk, g[o] * L::splat(pc));
-        for (int k = 0; k < count; ++k)
-          G_[(j0 + k) * kDo + o] = gk[k];
+      for (int o = 0; o < no; ++o)
+        g[o] = g[o] * L::splat(pc);
+      if constexpr (kGainBlocks) {
+        member_rows<Scalar>(no, count, g, G_ + j0 * kDo, kDo);
+      } else {
+        for (int o = 0; o < no; ++o) {
+          Scalar gk[kLanes];
+          L::store(gk, g[o]);
+          for (int k = 0; k < count; ++k)
+            G_[(j0 + k) * kDo + o] = gk[k];
+        }
       }
     }
     bool ok = all_finite(G_, n * kDo);  // rows past no hold zeros or draws: finite
     for (int o = 0; o < no; ++o)
       ok = all_finite(P_[o], ns) && ok;
     if (!ok) return false;
-    // x_j += P^T g_j: the member's row a vector at a time, its nine gains in registers, each
-    // entry's terms added in the order of o.
+    // x_j += P^T g_j: the member's row several vectors at a time (kChains), its nine gains in
+    // registers, each entry's terms added in the order of o.
     for (int j = 0; j < n; ++j) {
       Scalar* x = ens.member(off + j);
       V g[kDo];
       for (int o = 0; o < no; ++o)
         g[o] = L::splat(G_[j * kDo + o]);
-      BBIP_UNROLL_VECTORS
-      for (int v = 0; v < vectors; ++v) {
-        const int s0 = v * kLanes;
-        V acc = L::load(x + s0);
-        for (int o = 0; o < no; ++o)
-          acc += g[o] * L::load(P_[o] + s0);
-        L::store(x + s0, acc);
+      int v = 0;
+      for (; v + kChains <= vectors; v += kChains)
+        add_gains<kChains>(no, g, x, v * kLanes);
+      if (kChains > 2 && v + 2 <= vectors) {
+        add_gains<2>(no, g, x, v * kLanes);
+        v += 2;
       }
+      for (; v < vectors; ++v)
+        add_gains<1>(no, g, x, v * kLanes);
       ens.bound(c, x);
     }
     return true;
   }
 
  private:
+  // The member update's vectors side by side, each a chain of no dependent additions: four with
+  // 256 or 512-bit vectors, so that the chains' latency overlaps (fewer instructions with AVX2,
+  // docs/performance.md); two with SSE2's 16 registers; one without SIMD.
+  static constexpr int kChains = kSimdBytes >= 32 ? 4 : kSimdBytes > 0 ? 2 : 1;
+
+  // x[s0 .. s0 + U kLanes) += sum_o g[o] P_[o][the same entries], added in the order of o.
+  template <int U>
+  void add_gains(int no, const V (&g)[kDo], Scalar* x, int s0) const {
+    V acc[U];
+    for (int u = 0; u < U; ++u)
+      acc[u] = L::load(x + s0 + u * kLanes);
+    for (int o = 0; o < no; ++o) {
+      for (int u = 0; u < U; ++u)
+        acc[u] += g[o] * L::load(P_[o] + s0 + u * kLanes);
+    }
+    for (int u = 0; u < U; ++u)
+      L::store(x + s0 + u * kLanes, acc[u]);
+  }
+
   Scalar R_[kDo][kDo] = {};
   Scalar Lr_[kDo][kDo] = {};
   Scalar phi_[Shape::kMaxBasis * kPhiStride] = {};

@@ -78,6 +78,16 @@ class Ensemble {
     int i0 = 0;
     for (; i0 + kSumVectors * kLanes <= count; i0 += kSumVectors * kLanes)
       column_sums<kSumVectors>(off, n, first + i0, sum + i0);
+    // The vectors left: four, two and one side by side where there are vectors (without them,
+    // on the Cortex-M7, one at a time took fewer instructions).
+    if (kLanes > 1 && i0 + 4 * kLanes <= count) {
+      column_sums<4>(off, n, first + i0, sum + i0);
+      i0 += 4 * kLanes;
+    }
+    if (kLanes > 1 && i0 + 2 * kLanes <= count) {
+      column_sums<2>(off, n, first + i0, sum + i0);
+      i0 += 2 * kLanes;
+    }
     for (; i0 + kLanes <= count; i0 += kLanes)
       column_sums<1>(off, n, first + i0, sum + i0);
     if (i0 < count && first + i0 + kLanes <= kStride) {  // the last part vector, in the row

@@ -46,8 +46,9 @@ class PriorPredictive {
                 const Ensemble<Shape, Scalar>& ens, const Basis<Shape, Scalar>& basis,
                 const Scalar* member_basis, int stride, const FrameLookahead<Shape, Scalar>& ahead,
                 const Scalar* y) {
-    using Q = MemberQuad<Scalar>;
-    using QV = typename Q::V;
+    using B = MemberBlock<Scalar>;
+    using BV = typename B::V;
+    constexpr int kK = B::kMembers;
     const int off = sh.offset(c);
     const int n = sh.members(c);
     const int nb = sh.basis();
@@ -62,7 +63,7 @@ class PriorPredictive {
           return clamp(x[kPhase] - span * x[kVelocity], Scalar(0), Scalar(1));
         },
         past_, kPastStride);
-    // Four members at a time (member_dots.hpp): the basis values that read each one's demo,
+    // A block of members at a time (member_dots.hpp): the basis values that read each one's demo,
     // then its demo's observed DoFs. The basis values that read a member's demo where the frame
     // ahead reads the person: a straight line through the demo at the member's phase and k ticks
     // before it, T ticks on: (1 + T / k) phi(phase) - (T / k) phi(phase - k x phase velocity)
@@ -71,23 +72,24 @@ class PriorPredictive {
     // operations give phi(phase) exactly (1 x phi - 0 x past, past finite and >= 0): the same
     // work on every update tick.
     const Scalar g = ahead.ahead() ? ahead.gain() : Scalar(0);
-    const QV now_gain = {Scalar(1) + g, Scalar(1) + g, Scalar(1) + g, Scalar(1) + g};
-    const QV past_gain = {g, g, g, g};
+    BV now_gain, past_gain;
+    B::splat(Scalar(1) + g, now_gain);
+    B::splat(g, past_gain);
     const std::uint32_t first = static_cast<std::uint32_t>(blob::state::weight(0, 0, nb));
-    for (int j0 = 0; j0 < n; j0 += 4) {
-      const int count = n - j0 < 4 ? n - j0 : 4;
-      const unsigned char* rows[4];
-      for (int k = 0; k < 4; ++k)
+    for (int j0 = 0; j0 < n; j0 += kK) {
+      const int count = n - j0 < kK ? n - j0 : kK;
+      const unsigned char* rows[kK];
+      for (int k = 0; k < kK; ++k)
         rows[k] = prior.bytes(static_cast<std::uint32_t>(j0 + (k < count ? k : 0)), first);
-      QV phi[kB], d[kDo];
+      BV phi[kB], d[kDo];
       for (int b = 0; b < nb; ++b) {
-        QV now, past;
-        Q::load(member_basis + b * stride + off + j0, now);
-        Q::load(past_ + b * kPastStride + j0, past);
+        BV now, past;
+        B::load(member_basis + b * stride + off + j0, now);
+        B::load(past_ + b * kPastStride + j0, past);
         phi[b] = now_gain * now - past_gain * past;
       }
       member_dots<Scalar, float>(sh.observed(), nb, rows, phi, d);
-      member_rows(sh.observed(), count, d, D_ + j0);
+      member_rows<Scalar>(sh.observed(), count, d, D_[j0], Lanes<Scalar>::padded(kDo));
     }
     Scalar sum[kDo];
     row_sum(D_, n, sh.observed(), sum);
@@ -109,8 +111,7 @@ class PriorPredictive {
 
  private:
   // Whole vectors of members past the last, in the width of the vectors and of member_dots().
-  static constexpr int kPastStride =
-      Shape::kMaxClassMembers + (Lanes<Scalar>::kCount > 4 ? Lanes<Scalar>::kCount : 4);
+  static constexpr int kPastStride = Shape::kMaxClassMembers + kMemberLanes<Scalar>;
 
   Scalar N_[kDo][kDo] = {};
   // The members' demo observations; rows of whole vectors (centred_covariance).
