@@ -257,14 +257,15 @@ class EnkfUpdate {
 
   Scalar R_[kDo][kDo] = {};
   Scalar Lr_[kDo][kDo] = {};
-  Scalar phi_[Shape::kMaxBasis * kPhiStride] = {};
+  alignas(kVectorAlign<Scalar>) Scalar phi_[Shape::kMaxBasis * kPhiStride] = {};
   // Predicted observations, then their deviations HA; rows of whole vectors (centred_covariance).
-  Scalar H_[Shape::kMaxMembers][L::padded(kDo)] = {};
+  alignas(kVectorAlign<Scalar>) Scalar H_[Shape::kMaxMembers][L::padded(kDo)] = {};
   Scalar hmean_[Shape::kMaxClasses][kDo] = {};
   Scalar Ls_[Shape::kMaxClasses][kDo][kDo] = {};
-  Scalar G_[Shape::kMaxClassMembers * kDo] = {};  // member j's gains (draws first) from j kDo
-  Scalar P_[kDo][kStride] = {};
-  Scalar xmean_[kStride] = {};
+  alignas(kVectorAlign<Scalar>)
+      Scalar G_[Shape::kMaxClassMembers * kDo] = {};  // member j's gains (draws first) from j kDo
+  alignas(kVectorAlign<Scalar>) Scalar P_[kDo][kStride] = {};
+  alignas(kVectorAlign<Scalar>) Scalar xmean_[kStride] = {};
   V hb_[kBroadcastBlock ? kBlock : 1][kDo] = {};  // a block's HA entries, each broadcast
 };
 

@@ -125,8 +125,9 @@ class Ensemble {
       L::store(sum + k * kLanes, acc[k]);
   }
 
-  Scalar X_[Shape::kMaxMembers][kStride] = {};
-  Scalar noise_[Shape::kMaxMembers] = {};  // this predict's standard normal draws
+  alignas(kVectorAlign<Scalar>) Scalar X_[Shape::kMaxMembers][kStride] = {};
+  alignas(kVectorAlign<Scalar>)
+      Scalar noise_[Shape::kMaxMembers] = {};  // this predict's standard normal draws
   Scalar vmax_[Shape::kMaxClasses] = {};
   Scalar q_sqrt_ = Scalar(0);
 };

@@ -8,6 +8,7 @@
 // at once, never the order of any sum (DESIGN.md section 8).
 #pragma once
 
+#include <cstddef>
 #include <cstring>
 #include <utility>
 
@@ -22,6 +23,15 @@ inline constexpr int kSimdBytes = 16;
 #else
 inline constexpr int kSimdBytes = 0;  // no SIMD: one lane, Scalar itself
 #endif
+
+// The alignment of the arrays that loops read and write a vector at a time (their rows padded to
+// whole vectors): a whole vector, so that no access straddles two cache lines. Unaligned by 16
+// bytes, the 64-byte vectors of the widest x86-64 build took the paper-scale tick 12 % longer
+// (docs/performance.md, "Speed").
+template <typename Scalar>
+inline constexpr std::size_t kVectorAlign = kSimdBytes > static_cast<int>(alignof(Scalar))
+                                                ? kSimdBytes
+                                                : alignof(Scalar);
 
 // Before a loop over vectors whose body is short: unrolled twice where there are vectors (fewer
 // loop instructions per vector, measured on x86-64), as written without them (unrolled, the

@@ -78,7 +78,7 @@ class OutputBlend {
 
  private:
   static constexpr int kWeights = Shape::kMaxControlled * Shape::kMaxBasis;
-  Scalar wmean_[kWeights > 0 ? kWeights : 1] = {};
+  alignas(kVectorAlign<Scalar>) Scalar wmean_[kWeights > 0 ? kWeights : 1] = {};
 };
 
 }  // namespace bbip::fw

@@ -115,8 +115,9 @@ class PriorPredictive {
 
   Scalar N_[kDo][kDo] = {};
   // The members' demo observations; rows of whole vectors (centred_covariance).
-  Scalar D_[Shape::kMaxClassMembers][Lanes<Scalar>::padded(kDo)] = {};
-  Scalar past_[kB * kPastStride] = {};  // basis values k ticks before each member, b-major
+  alignas(kVectorAlign<Scalar>) Scalar D_[Shape::kMaxClassMembers][Lanes<Scalar>::padded(kDo)] = {};
+  alignas(kVectorAlign<Scalar>)
+      Scalar past_[kB * kPastStride] = {};  // basis values k ticks before each member, b-major
   Scalar mean_[Shape::kMaxClasses][kDo] = {};
   Scalar cov_[Shape::kMaxClasses][kDo][kDo] = {};
   Scalar loglik_[Shape::kMaxClasses] = {};
