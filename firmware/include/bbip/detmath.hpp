@@ -21,6 +21,12 @@
 #include <type_traits>
 #include <utility>
 
+#if defined(__SSE2__)
+#include <immintrin.h>
+#elif defined(__aarch64__) && defined(__ARM_NEON)
+#include <arm_neon.h>
+#endif
+
 namespace bbip::detmath {
 
 namespace detail {
@@ -118,7 +124,42 @@ struct Lane<V, std::void_t<decltype(std::declval<V>()[0])>> {  // a vector of T
   static V to_real(IV i) { return __builtin_convertvector(i, V); }
   static IV bits(V v) { return std::bit_cast<IV>(v); }
   static V from_bits(IV i) { return std::bit_cast<V>(i); }
+  // The target's vector square root where it has one (correctly rounded, as the scalar's: the
+  // same bits); else lane by lane, which GCC keeps scalar, with a test per lane for errno.
   static V sqrt(V v) {
+    constexpr bool kF = sizeof(T) == 4;
+#if defined(__AVX512F__)
+    if constexpr (sizeof(V) == 64) {  // zero-masked with every lane kept: GCC 12 warns about the
+                                      // unmasked form's undefined source
+      if constexpr (kF)
+        return std::bit_cast<V>(_mm512_maskz_sqrt_ps(0xffff, std::bit_cast<__m512>(v)));
+      else
+        return std::bit_cast<V>(_mm512_maskz_sqrt_pd(0xff, std::bit_cast<__m512d>(v)));
+    }
+#endif
+#if defined(__AVX__)
+    if constexpr (sizeof(V) == 32) {
+      if constexpr (kF)
+        return std::bit_cast<V>(_mm256_sqrt_ps(std::bit_cast<__m256>(v)));
+      else
+        return std::bit_cast<V>(_mm256_sqrt_pd(std::bit_cast<__m256d>(v)));
+    }
+#endif
+#if defined(__SSE2__)
+    if constexpr (sizeof(V) == 16) {
+      if constexpr (kF)
+        return std::bit_cast<V>(_mm_sqrt_ps(std::bit_cast<__m128>(v)));
+      else
+        return std::bit_cast<V>(_mm_sqrt_pd(std::bit_cast<__m128d>(v)));
+    }
+#elif defined(__aarch64__) && defined(__ARM_NEON)
+    if constexpr (sizeof(V) == 16) {
+      if constexpr (kF)
+        return std::bit_cast<V>(vsqrtq_f32(std::bit_cast<float32x4_t>(v)));
+      else
+        return std::bit_cast<V>(vsqrtq_f64(std::bit_cast<float64x2_t>(v)));
+    }
+#endif
     for (int i = 0; i < kCount; ++i)
       v[i] = std::sqrt(v[i]);
     return v;
