@@ -1,19 +1,19 @@
 #!/bin/sh
 # The tick's builds side by side in one run (docs/performance.md, "Speed"): the bit-exact default
-# (tick_benchmark, SSE2 on x86-64), the host's widest SIMD still bit-exact (tick_benchmark_wide,
-# -march=native), real fast math (tick_benchmark_fast) and the numpy anchor (bbip_numpy.py), each
-# at the paper's scale and, for the three builds, the default model's. Prints each build's median
-# and p99 tick, its median instructions and CPU cycles per tick (the CPU's counters, where the
-# kernel gives them; cycles do not count the time a shared machine runs something else), its
-# output hash (equal for builds that give the same bits), its filter's size and its speed as a
-# ratio to the bit-exact build.
+# (tick_benchmark, SSE2 on x86-64), the same at AVX2's width (tick_benchmark_avx2, x86-64-v3) and
+# at the host's widest (tick_benchmark_wide, -march=native), real fast math (tick_benchmark_fast)
+# and the numpy anchor (bbip_numpy.py), each at the paper's scale and, for the four builds, the
+# default model's. Prints each build's median and p99 tick, its median instructions and CPU
+# cycles per tick (the CPU's counters, where the kernel gives them; cycles do not count the time
+# a shared machine runs something else), its output hash (equal for builds that give the same
+# bits), its filter's size and its speed as a ratio to the bit-exact build.
 #   tests/bench/side_by_side.sh [BIN_DIR] [SECONDS]
 set -eu
 BIN=${1:-build/release/bin} SECONDS_EACH=${2:-5}
 HERE=$(cd "$(dirname "$0")" && pwd)
 OUT=$(mktemp -d /tmp/bbip-side.XXXXXX)
 trap 'rm -rf "$OUT"' EXIT
-for b in tick_benchmark tick_benchmark_wide tick_benchmark_fast; do
+for b in tick_benchmark tick_benchmark_avx2 tick_benchmark_wide tick_benchmark_fast; do
   "$BIN/$b" --benchmark_filter='^BM_Tick(PaperScale|DefaultModel)$' \
     --benchmark_min_time="$SECONDS_EACH" --benchmark_format=json > "$OUT/$b.json"
 done
@@ -22,7 +22,7 @@ done
 import json, os, sys
 out = sys.argv[1]
 rows = {}
-for b in ("tick_benchmark", "tick_benchmark_wide", "tick_benchmark_fast"):
+for b in ("tick_benchmark", "tick_benchmark_avx2", "tick_benchmark_wide", "tick_benchmark_fast"):
     for r in json.load(open(os.path.join(out, b + ".json")))["benchmarks"]:
         rows[(b, r["name"].replace("BM_Tick", ""))] = r
 numpy = json.load(open(os.path.join(out, "numpy.json")))
@@ -31,6 +31,7 @@ for scale in ("PaperScale", "DefaultModel"):
     print(f"{scale}: median / p99 per tick (us), instructions and cycles per tick, output hash, "
           "filter bytes, speed vs bit-exact")
     for b, what in (("tick_benchmark", "bit-exact (default flags)"),
+                    ("tick_benchmark_avx2", "AVX2 width, bit-exact (-march=x86-64-v3)"),
                     ("tick_benchmark_wide", "widest SIMD, bit-exact (-march=native)"),
                     ("tick_benchmark_fast", "fast math (-march=native -ffast-math)")):
         r = rows[(b, scale)]
