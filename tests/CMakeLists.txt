@@ -79,7 +79,9 @@ set_tests_properties(runtime.golden_hash PROPERTIES LABELS "runtime;timing")
 # vectors with AVX-512, bbip/fw/lanes.hpp) and for AVX2 (x86-64-v3: 32-byte vectors, skipped on a
 # CPU without AVX2): wider vectors, the same operations, the same hash.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND NOT BBIP_SANITIZE)
-  foreach(width wide avx2)
+  set(_widths wide avx2)
+  set(_marches native x86-64-v3)
+  foreach(width march IN ZIP_LISTS _widths _marches)
     add_library(bbip_firmware_default_${width} STATIC
       ${PROJECT_SOURCE_DIR}/firmware/src/default_filter.cpp)
     target_link_libraries(bbip_firmware_default_${width} PUBLIC bbip_firmware
@@ -87,12 +89,9 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND NOT BBIP_SANITIZE)
     add_executable(golden_hash_${width} firmware/golden_hash.cpp)
     target_link_libraries(golden_hash_${width} PRIVATE bbip_firmware_default_${width}
       bbip_warnings)
-  endforeach()
-  foreach(t bbip_firmware_default_wide golden_hash_wide)
-    target_compile_options(${t} PRIVATE -march=native)
-  endforeach()
-  foreach(t bbip_firmware_default_avx2 golden_hash_avx2)
-    target_compile_options(${t} PRIVATE -march=x86-64-v3)
+    foreach(t bbip_firmware_default_${width} golden_hash_${width})
+      target_compile_options(${t} PRIVATE -march=${march})
+    endforeach()
   endforeach()
   add_test(NAME runtime.golden_hash_wide_simd
     COMMAND golden_hash_wide ${PROJECT_SOURCE_DIR}/tests/golden/left_high_to_right_high_s01_d01.csv
@@ -346,9 +345,9 @@ if(NOT BBIP_SANITIZE)
   # The same benchmark for the host's widest SIMD, bit-exact (the policy's flags still apply:
   # the vectors are wider, the operations the same), and with fast math for real: the flags are
   # the source file's own (tick_benchmark_fast.cpp includes tick_benchmark.cpp), which come after
-  # the policy's on the command line. tests/bench/side_by_side.sh runs all three.
-  # tick_benchmark_avx2 is bit-exact at AVX2's width (x86-64-v3), the widest that valgrind 3.19
-  # runs: callgrind counts its instructions where the CPU's counters are not available.
+  # the policy's on the command line. tick_benchmark_avx2 is bit-exact at AVX2's width
+  # (x86-64-v3), the widest that valgrind 3.19 runs: callgrind counts its instructions where the
+  # CPU's counters are not available. tests/bench/side_by_side.sh runs all four.
   add_executable(tick_benchmark_wide bench/tick_benchmark.cpp)
   add_executable(tick_benchmark_avx2 bench/tick_benchmark.cpp)
   add_executable(tick_benchmark_fast bench/tick_benchmark_fast.cpp)
